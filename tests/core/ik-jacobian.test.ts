@@ -141,20 +141,22 @@ describe('unreachable targets: the chain ends stretched straight toward the targ
     }
   }
 
-  it('dls on snake100 ends stretched within 100 iterations (Newton steps out of reach)', () => {
-    const sk = new Skeleton(loadChain('snake100'));
-    const targets = loadTargets('snake100');
-    const gaps = sample(targets.unreachable, 8).map((c) => {
-      const { result } = solveFromZero(sk, [{ position: c.position }], dlsSolver, {});
-      return result.positionError - closestReachable('snake100', c.position, targets.reach_upper_bound, sk);
-    }).sort((a, b) => a - b);
-    // Gauss–Newton DLS left a bend near the base (median gap 2.5e-3 m, 33 % within 1e-3 m of the
-    // benchmark's 100); with Newton steps 98 of 100 end stretched to rounding (the other two: see the
-    // generated snakes below)
-    expect(gaps[0]).toBeGreaterThan(-1e-9);
-    expect(gaps[Math.floor(gaps.length / 2)]).toBeLessThan(1e-9);
-    expect(gaps.filter((g) => g <= 1e-3).length).toBeGreaterThanOrEqual(7);
-  });
+  for (const solver of SOLVERS) {
+    it(`${solver.name} on snake100 ends stretched within 100 iterations on every unreachable target (Newton steps out of reach)`, () => {
+      const sk = new Skeleton(loadChain('snake100'));
+      const targets = loadTargets('snake100');
+      const gaps = targets.unreachable.map((c) => {
+        const { result } = solveFromZero(sk, [{ position: c.position }], solver, {});
+        return result.positionError - closestReachable('snake100', c.position, targets.reach_upper_bound, sk);
+      }).sort((a, b) => a - b);
+      // Gauss–Newton DLS left a bend near the base (median gap 2.5e-3 m, 33 % within 1e-3 m); with
+      // Newton steps taking the method's own step where H + μI was not positive definite, 98 (DLS),
+      // 99 (transpose), 96 (pseudo-inverse), 94 (SDLS) of the 100; with the shift, all of them
+      expect(gaps[0]).toBeGreaterThan(-1e-9);
+      expect(gaps[Math.floor(gaps.length / 2)]).toBeLessThan(1e-9);
+      expect(gaps[gaps.length - 1]).toBeLessThanOrEqual(1e-3);
+    });
+  }
 });
 
 describe('unreachable targets on generated chains (not the shared targets)', () => {
@@ -224,13 +226,9 @@ describe('unreachable targets on generated 100-joint snakes', () => {
 
   for (const solver of SOLVERS) {
     it(`${solver.name} ends within 1e-3 m of the closest reachable distance within 100 iterations`, () => {
-      // Measured for DLS: these 20 all within 1e-15 m; 39 of 40 snakes of another generator, the 40th
-      // converged (positive definite Hessian) to a local minimum with the first link turned away from
-      // the target, 0.03 m farther than the closest pose. Gauss–Newton DLS alone: about a third
-      // (bench/NOTES.md). For all four, on 100 snakes of another generator (and 60 more): 94–96 %
-      // within 1e-3 m, DLS 96 %; without the Newton steps the transpose 0 of 20, the pseudo-inverse 0,
-      // SDLS 1. The misses are local minima: the chain straight but for a hairpin, two neighbouring
-      // joints at ±π (the link between them folded back), which costs twice that link's length.
+      // Gauss–Newton DLS alone stretched about a third (bench/NOTES.md); without the Newton steps the
+      // transpose 0 of 20, the pseudo-inverse 0, SDLS 1. With them, all (and the targets behind the
+      // start, the hard case, below).
       const gaps: number[] = [];
       fc.assert(fc.property(arbCase, ({ lengths, z, azimuth, beyond }) => {
         const sk = snake(lengths);
@@ -241,11 +239,46 @@ describe('unreachable targets on generated 100-joint snakes', () => {
         expect(allFinite(result.q)).toBe(true);
         expect(result.iterations).toBeLessThanOrEqual(100);
         gaps.push(result.positionError - closestReachable('snake', t, R, sk));
-      }), { numRuns: 20, seed: 2026 });
+      }), { numRuns: 40, seed: 2026 });
       gaps.sort((a, b) => a - b);
       expect(gaps[0]).toBeGreaterThan(-1e-9);
       expect(gaps[Math.floor(gaps.length / 2)]).toBeLessThan(1e-9);
-      expect(gaps.filter((g) => g <= 1e-3).length).toBeGreaterThanOrEqual(18);
+      expect(gaps[gaps.length - 1]).toBeLessThanOrEqual(1e-3);
+    });
+  }
+});
+
+describe('unreachable targets behind generated 100-joint snakes', () => {
+  // The hard case of the benchmark's snake100 misses: a target behind the straight start, near the
+  // plane of the second axis, where the first joint has to turn by nearly π and the straight start
+  // is close to a saddle. Before newtonStretch.ts shifted μ where H + μI is not positive definite
+  // (and took the method's own Gauss–Newton step there instead), some of them ended in a hairpin
+  // (two neighbouring joints at ±π, 2× a link short): measured on these 100 with the old code, the
+  // transpose missed 2, the pseudo-inverse 5, SDLS 2, DLS none (it missed 2 of the benchmark's 100).
+  const snakeAxes = (i: number) => (i % 2 ? [0, 1, 0] : [0, 0, 1]) as [number, number, number];
+  const arbCase = fc.record({
+    lengths: fc.array(fc.double({ min: 0.03, max: 0.07, noNaN: true }), { minLength: 100, maxLength: 100 }),
+    elevation: fc.double({ min: -1.2, max: 1.2, noNaN: true }),
+    azimuth: fc.double({ min: Math.PI - 0.3, max: Math.PI + 0.3, noNaN: true }),
+  });
+  for (const solver of SOLVERS) {
+    it(`${solver.name} ends within 1e-3 m of the closest reachable distance within 100 iterations`, () => {
+      const gaps: number[] = [];
+      fc.assert(fc.property(arbCase, ({ lengths, elevation, azimuth }) => {
+        const sk = new Skeleton({
+          format: 'kinematics-chain/1', name: 'generated',
+          joints: lengths.map((_, i) => ({ name: `j${i}`, parent: i ? `j${i - 1}` : null, type: 'revolute' as const, origin: { xyz: [i ? lengths[i - 1] : 0, 0, 0] as [number, number, number], rpy: [0, 0, 0] as [number, number, number] }, axis: snakeAxes(i) })),
+          effectors: [{ name: 'tip', parent: 'j99', origin: { xyz: [lengths[99], 0, 0], rpy: [0, 0, 0] } }],
+        });
+        const R = lengths.reduce((a, b) => a + b, 0), d = 1.5 * R;
+        const t = [d * Math.cos(elevation) * Math.cos(azimuth), d * Math.cos(elevation) * Math.sin(azimuth), d * Math.sin(elevation)];
+        const { result } = solveFromZero(sk, [{ position: t }], solver, { maxIterations: 100 });
+        expect(allFinite(result.q)).toBe(true);
+        gaps.push(result.positionError - closestReachable('snake', t, R, sk));
+      }), { numRuns: 100, seed: 77 });
+      gaps.sort((a, b) => a - b);
+      expect(gaps[0]).toBeGreaterThan(-1e-9);
+      expect(gaps[gaps.length - 1]).toBeLessThanOrEqual(1e-3);
     });
   }
 });

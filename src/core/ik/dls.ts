@@ -58,8 +58,8 @@
  * fails, and the step is instead the regularized Newton step (H + μI)Δθ = Jᵀe with the full Hessian
  * H, μ = ‖Jᵀe‖/maxStep, shared by all four Jacobian methods: see ./newtonStretch.ts (measured on
  * snake100 before it: Gauss–Newton DLS left 67 % of the unreachable targets more than 1e-3 m from
- * stretched after 100 iterations). Where H + μI is not positive definite, the step is the ordinary
- * DLS one. A rejected Newton step raises μ like λ² (raiseDamping); the trace's λ is then √μ.
+ * stretched after 100 iterations). A rejected Newton step is retried with μ raised, like λ² here
+ * (newtonStretch.ts retryNewton); the trace's λ is then √μ.
  *
  * ## Obstacles (problem.obstacles: spheres)
  *
@@ -88,12 +88,11 @@
 import { choleskySolve, choleskySubstitute, jjt, mulJ, mulJt } from '../math/linalg';
 import {
   beginJacobianStep,
-  blockLimitPushers,
   createJacobianWorkspace,
   deepestPenetration,
   finishJacobianStep,
+  jacobianDirection,
   setManipulabilityFromGram,
-  LIMIT_PASSES,
   linkSegments,
   pointJacobianRow,
   segmentEnds,
@@ -102,7 +101,6 @@ import {
   type JacobianWorkspace,
   type LinkSegments,
 } from './jacobianCommon';
-import { beyondReach, newtonDirection, newtonStep, raiseNewtonDamping, type NewtonStretch } from './newtonStretch';
 import type { IkProblem, Solver, SolverOptions } from './types';
 
 /** Obstacles are felt within this distance of a sphere's surface, as a fraction of the chain's reach L. */
@@ -117,10 +115,8 @@ export interface DlsWorkspace extends JacobianWorkspace {
   readonly z: Float64Array;
   /** this step's bound on the deepest penetration (0, or the current depth if a link is already inside) */
   allowedPenetration: number;
-  /** the λ of the step being tried (raised when a step is rejected); for a Newton step √μ */
+  /** the λ of the step being tried (raised when a step is rejected) */
   lambdaNow: number;
-  /** whether Newton steps are tried in this step (the target is out of reach, see the header) */
-  newtonMode: boolean;
 }
 
 /**
@@ -163,16 +159,8 @@ function dlsDirection(ws: DlsWorkspace, attempt = 0): void {
   mulJt(dq, J, y, m, n); // Δθ = Jᵀ y
 }
 
-/**
- * This step's Δθ into ws.dq: the Newton step when ws.newtonMode (falling back to DLS if it fails),
- * else DLS with the damping of the options.
- */
-function direction(problem: IkProblem, ws: DlsWorkspace, options: SolverOptions): void {
-  if (ws.newtonMode) {
-    const ok = newtonStep(problem, ws, options); // μ = ‖Jᵀe‖ / maxStep (./newtonStretch.ts)
-    ws.lambdaNow = (ws.newton as NewtonStretch).scalars[0]; // √μ
-    if (ok) return;
-  }
+/** This step's DLS Δθ into ws.dq, with the damping of the options. */
+function direction(_problem: IkProblem, ws: DlsWorkspace, options: SolverOptions): void {
   setDamping(options, ws);
   dlsDirection(ws);
 }
@@ -229,19 +217,9 @@ function addObstacleTask(problem: IkProblem, ws: DlsWorkspace): number {
  */
 function raiseDamping(problem: IkProblem, workspace: JacobianWorkspace, _options: SolverOptions, attempt: number): number {
   const ws = workspace as DlsWorkspace;
-  // μ·2^attempt, i.e. λ·√(2^attempt); a floor keeps a λ of 0 (or a tiny adaptive one) from staying
-  // tiny: 1e-3·L for DLS; for Newton √μ ≥ √(10⁻³ max|H_kk|), a thousandth of H's scale
-  // (raiseNewtonDamping). Out of reach the raised λ is tried as √μ first, then for DLS.
-  if (ws.newtonMode) {
-    const path = ws.newton as NewtonStretch;
-    path.scalars[0] = ws.lambdaNow;
-    raiseNewtonDamping(path, attempt);
-    ws.lambdaNow = path.scalars[0];
-    if (!newtonDirection(problem, ws)) dlsDirection(ws);
-    ws.trace.jacobian.lambda = ws.lambdaNow;
-  } else {
-    dlsDirection(ws, attempt); // raises λ and sets the trace's
-  }
+  // μ·2^attempt, i.e. λ·√(2^attempt), from at least 1e-3·L, so that a λ of 0 (or a tiny adaptive
+  // one) grows; dlsDirection raises λ and sets the trace's
+  dlsDirection(ws, attempt);
   if (problem.obstacles.length > 0) addObstacleTask(problem, ws);
   return 1;
 }
@@ -270,26 +248,27 @@ export const dlsSolver: Solver = {
       z: new Float64Array(n),
       allowedPenetration: 0,
       lambdaNow: 0,
-      newtonMode: false,
     });
   },
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as DlsWorkspace;
     beginJacobianStep(problem, ws, options);
-    ws.newtonMode = beyondReach(problem, ws);
-    direction(problem, ws, options);
-    // joints pushing against a limit: zero their columns and recompute (jacobianCommon.ts)
-    for (let pass = 0; pass < LIMIT_PASSES && blockLimitPushers(problem, ws) > 0; pass++) direction(problem, ws, options);
+    // DLS, or out of reach the Newton step; limit passes (jacobianCommon.ts)
+    jacobianDirection(problem, ws, options, direction);
     const obstacles = problem.obstacles.length > 0;
     if (obstacles) {
       addObstacleTask(problem, ws);
       ws.allowedPenetration = Math.max(0, deepestPenetration(problem, ws.segments, ws.ends));
     }
+    const newton = ws.newton !== null && ws.newton.taken;
     ws.trace.jacobian.lambda = ws.lambdaNow;
     // J Jᵀ is in ws.JJt from the last dlsDirection (a Newton step has none); ws.factor is still needed
     // by a retry's obstacle term
-    if (ws.newtonMode) jjt(ws.JJt, ws.J, ws.m, ws.n);
+    if (newton) jjt(ws.JJt, ws.J, ws.m, ws.n);
     setManipulabilityFromGram(ws, ws.JJt, ws.spectrum!.work);
-    return finishJacobianStep(problem, ws, options, obstacles ? obstaclesRespected : null, raiseDamping);
+    const trace = finishJacobianStep(problem, ws, options, obstacles ? obstaclesRespected : null, raiseDamping);
+    // a Newton step's damping, as a λ: √μ (μ as finally used, after any retry)
+    if (trace.jacobian.newton) trace.jacobian.lambda = Math.sqrt(trace.jacobian.mu);
+    return trace;
   },
 };

@@ -5,7 +5,7 @@
  *
  * One iteration of every Jacobian method is the lecture's loop body ("Iterate"):
  *   1. J and e at the current pose                       (beginJacobianStep)
- *   2. Δθ from J and e, by the method                    (the solver's own file)
+ *   2. Δθ from J and e, by the method                    (the solver's own file, through jacobianDirection)
  *      — for one position goal out of reach, a Newton step instead  (./newtonStretch.ts)
  *      — repeated at most LIMIT_PASSES more times when a joint sits on a limit and Δθ pushes it
  *        further out: that joint's column is zeroed and Δθ recomputed (blockLimitPushers)
@@ -35,7 +35,7 @@ import { analyticJacobian } from '../chain/jacobian';
 import { JointKind, type Skeleton } from '../chain/skeleton';
 import { choleskyFactor, jjt, type SvdWorkspace } from '../math/linalg';
 import { orientationAngle, writeOrientationError } from './goals';
-import { newtonStretchOf, type NewtonStretch } from './newtonStretch';
+import { beyondReach, newtonStep, newtonStretchOf, retryNewton, type NewtonStretch } from './newtonStretch';
 import type { IkProblem, SolverName, SolverOptions, StepTrace } from './types';
 
 /** A StepTrace whose `jacobian` record is always there (a JacobianRecord). */
@@ -439,6 +439,24 @@ export function blockLimitPushers(problem: IkProblem, ws: JacobianWorkspace): nu
   return count;
 }
 
+/** A method's own Δθ from ws.J and ws.e (step 2), written into ws.dq. */
+export type StepDirection<W extends JacobianWorkspace = JacobianWorkspace> = (problem: IkProblem, ws: W, options: SolverOptions) => void;
+
+/**
+ * Step 2 for every method: Δθ into ws.dq by the method's own `direction`, except for one position
+ * goal out of reach (./newtonStretch.ts beyondReach), where it is the Newton step
+ * (H + μI)Δθ = Jᵀe (the method's own direction only if that fails; ws.newton.taken says which).
+ * Then the clamping loop: while Δθ pushes a joint that sits on a limit further out, that joint's
+ * column is zeroed and Δθ recomputed, at most LIMIT_PASSES more times (blockLimitPushers).
+ */
+export function jacobianDirection<W extends JacobianWorkspace>(problem: IkProblem, ws: W, options: SolverOptions, direction: StepDirection<W>): void {
+  const stretch = beyondReach(problem, ws);
+  for (let pass = 0; ; pass++) {
+    if (!(stretch && newtonStep(problem, ws, options))) direction(problem, ws, options);
+    if (pass >= LIMIT_PASSES || blockLimitPushers(problem, ws) === 0) break;
+  }
+}
+
 /** Number of blocked variables (locks included), for the trace. */
 function countBlocked(ws: JacobianWorkspace): number {
   let c = 0;
@@ -510,8 +528,9 @@ export function halveStep(_problem: IkProblem, ws: JacobianWorkspace): number {
  * Optimization", §3.1; DLS instead raises λ), up to BACKTRACKS times, and otherwise not taken. This
  * is what keeps the chain from flipping from side to side when it stretches toward an unreachable
  * target: there the large residual makes the linear model's step overshoot, which Buss's methods
- * otherwise answer with a large λ or a tight target clamp. `check`, if given, must also hold for a
- * step to be taken.
+ * otherwise answer with a large λ or a tight target clamp. A rejected Newton step (out of reach, see
+ * jacobianDirection) is retried by ./newtonStretch.ts retryNewton, with μ raised, whatever the
+ * method. `check`, if given, must also hold for a step to be taken.
  */
 export function finishJacobianStep(
   problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions, check: StepCheck | null = null, retry: StepRetry = halveStep,
@@ -530,6 +549,7 @@ export function finishJacobianStep(
     return completeTrace(ws);
   }
   ws.qBefore.set(sk.q);
+  const retryStep = ws.newton !== null && ws.newton.taken ? retryNewton : retry;
   let taken = false; // a step that lowered the merit is applied
   if (scale !== 0 && !isZero(dq)) {
     for (let k = 1; ; k++) {
@@ -539,7 +559,7 @@ export function finishJacobianStep(
       if (ws.meritAfter < ws.meritBefore && (check === null || check(problem, ws))) { taken = true; break; }
       sk.q.set(ws.qBefore);
       if (k > BACKTRACKS) break;
-      scale *= retry(problem, ws, options, k);
+      scale *= retryStep(problem, ws, options, k);
       clampFactor[0] = options.maxStep;
       clampLargestChangeIn(dq, clampFactor);
       scale *= clampFactor[0];

@@ -29,16 +29,13 @@
 import { jjt, mulJ, mulJt } from '../math/linalg';
 import {
   beginJacobianStep,
-  blockLimitPushers,
   createJacobianWorkspace,
   finishJacobianStep,
-  halveStep,
+  jacobianDirection,
   setManipulabilityFromGram,
-  LIMIT_PASSES,
   type JacobianStepTrace,
   type JacobianWorkspace,
 } from './jacobianCommon';
-import { beyondReach, newtonStep, retryNewton } from './newtonStretch';
 import type { IkProblem, Solver, SolverOptions } from './types';
 
 /**
@@ -64,7 +61,7 @@ function writeOptimalAlpha(J: Float64Array, e: Float64Array, g: Float64Array, m:
 }
 
 /** Δθ = α Jᵀe into ws.dq, α into the trace. */
-function transposeDirection(ws: JacobianWorkspace, options: SolverOptions): void {
+function transposeDirection(_problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions): void {
   const { J, e, dq, m, n } = ws;
   mulJt(dq, J, e, m, n); // Jᵀe
   if (options.alphaMode === 'fixed') alphaBox[0] = options.alpha;
@@ -72,12 +69,6 @@ function transposeDirection(ws: JacobianWorkspace, options: SolverOptions): void
   const alpha = alphaBox[0];
   for (let v = 0; v < n; v++) dq[v] *= alpha;
   ws.trace.jacobian.alpha = alpha;
-}
-
-/** This step's Δθ: the Newton step when `stretch` (the target is out of reach) and it exists, else α Jᵀe. */
-function direction(problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions, stretch: boolean): void {
-  if (stretch && newtonStep(problem, ws, options)) ws.trace.jacobian.alpha = 0;
-  else transposeDirection(ws, options);
 }
 
 export const jacobianTransposeSolver: Solver = {
@@ -89,11 +80,10 @@ export const jacobianTransposeSolver: Solver = {
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as JacobianWorkspace;
     beginJacobianStep(problem, ws, options);
-    const stretch = beyondReach(problem, ws);
-    direction(problem, ws, options, stretch);
-    // joints pushing against a limit: zero their columns and recompute (jacobianCommon.ts)
-    for (let pass = 0; pass < LIMIT_PASSES && blockLimitPushers(problem, ws) > 0; pass++) direction(problem, ws, options, stretch);
+    // α Jᵀe, or out of reach the Newton step (then α = 0); limit passes (jacobianCommon.ts)
+    jacobianDirection(problem, ws, options, transposeDirection);
+    if (ws.newton !== null && ws.newton.taken) ws.trace.jacobian.alpha = 0;
     setManipulabilityFromGram(ws, jjt(ws.JJt, ws.J, ws.m, ws.n), ws.factor);
-    return finishJacobianStep(problem, ws, options, null, stretch ? retryNewton : halveStep);
+    return finishJacobianStep(problem, ws, options);
   },
 };

@@ -35,18 +35,21 @@
  * singular solutions", Comput. Optim. Appl. 28, 2004: μ proportional to the gradient's norm gives
  * superlinear convergence while μ → 0; with H ⪰ 0 it also bounds |Δθ| ≤ ‖Jᵀe‖/μ = maxStep, a trust
  * region of the clamp's size). H is solved in O(n) (newtonDirection). Where H + μI is not positive
- * definite (far from stretched: the straight start is a saddle), the Newton model has no minimum and
- * the method takes its own step instead. A rejected step is retried as a Newton step with μ raised
- * (×2, ×4, …, as Levenberg–Marquardt raises its damping: retryNewton, and DLS's raiseDamping), or,
- * where H + μI is still not positive definite, halved (DLS: more damped). Reachable targets never get
- * here, so there every method's step is its own, unchanged (bit for bit: the same iterations and
- * final q on all the benchmark's reachable targets).
+ * definite (far from stretched H has negative curvature: the straight start is a saddle), μ is
+ * raised, ×4 at a time, until it is (newtonStep; the classic shift of modified Newton methods). A
+ * rejected step is retried as a Newton step with μ raised further (×2, ×4, …, as Levenberg–Marquardt
+ * raises its damping: retryNewton). The method's own step is taken out of reach only where no shift
+ * helps (H of zero scale: nothing moves the effector). Reachable targets never get here, so there
+ * every method's step is its own, unchanged (bit for bit: the same iterations and final q on all the
+ * benchmark's reachable targets).
  *
- * Measured with it (same benchmark run settings): every method stretches 100 % of planar10's and
- * spatial7's unreachable targets; on snake100 the transpose 99 %, the pseudo-inverse 96 %, DLS 98 %,
- * SDLS 94 %. The rest end in local minima, which a local method cannot leave: the chain straight but
- * for a hairpin, two neighbouring joints at ±π about crossed axes (the link between them folded back),
- * 2× that link's length short. Which basin a solve ends in depends on the method's own early steps.
+ * Measured (the benchmark's unreachable targets, straight start, 100 iterations, within 1e-3 m of
+ * the closest reachable distance): every method stretches 100 % on planar3, planar10, spatial7 and
+ * snake100, and 86 % on snake1000 (100 % with 300 iterations; a 1000-joint chain straightens slowly,
+ * the Hessian's condition number growing like n²). The first version took the method's own step
+ * wherever H + μI was not positive definite; those Gauss–Newton steps bent the chain into hairpins
+ * (two neighbouring joints at ±π about crossed axes, a local minimum 2× that link's length short) on
+ * 1–6 % of snake100's targets, and on snake1000 left 14–20 % unstretched after 100 iterations.
  *
  * The trace says which step was taken: trace.jacobian.newton (true for a Newton step) and
  * trace.jacobian.mu (its μ; 0 otherwise), set on every step (jacobianCommon.ts completeTrace).
@@ -147,8 +150,19 @@ export function newtonStep(problem: IkProblem, ws: JacobianWorkspace, options: S
   let gg = 0;
   for (let v = 0; v < ws.n; v++) gg += g[v] * g[v];
   path.scalars[0] = Math.sqrt(Math.sqrt(gg) / options.maxStep); // √μ
-  return newtonDirection(problem, ws);
+  // H + μI not positive definite: H curves down more steeply than −μ somewhere (far from
+  // stretched; the straight start is a saddle). Shift further, μ ×4 at a time from at least
+  // 10⁻³ max|H_kk|, until it is (Nocedal & Wright, "Numerical Optimization", 2nd ed., §3.4,
+  // Algorithm 3.3, "Cholesky with added multiple of the identity").
+  for (let k = 0; k < MAX_SHIFTS; k++) {
+    if (newtonDirection(problem, ws)) return true;
+    raiseNewtonDamping(path, 2); // √μ·2
+  }
+  return false;
 }
+
+/** How many times newtonStep raises μ ×4 looking for a positive definite H + μI (4⁴⁰ ≈ 10²⁴) before it gives up. */
+const MAX_SHIFTS = 40;
 
 /**
  * Raises μ for a retry after a rejected step (attempt = 1, 2, … rejections so far): μ ← μ·2^attempt,
@@ -164,11 +178,10 @@ export function raiseNewtonDamping(path: NewtonStretch, attempt: number): void {
 }
 
 /**
- * A jacobianCommon.ts StepRetry for the transpose, the pseudo-inverse and SDLS out of reach (as DLS
- * does with its λ): the Newton step again with μ raised (raiseNewtonDamping; a larger μ turns it
- * toward the gradient Jᵀe and shortens it, and may make H + μI positive definite where the first μ
- * did not); where H + μI is still not positive definite, the method's own step halved (the default
- * retry, halveStep).
+ * The jacobianCommon.ts StepRetry for a rejected Newton step, whatever the method (as DLS retries
+ * its own steps with λ raised): the Newton step again with μ raised (raiseNewtonDamping; a larger μ
+ * turns it toward the gradient Jᵀe and shortens it). H + μI stays positive definite as μ grows, so
+ * the fallback, halving the rejected step (the default retry, halveStep), is only a safeguard.
  */
 export function retryNewton(problem: IkProblem, ws: JacobianWorkspace, _options: SolverOptions, attempt: number): number {
   const path = ws.newton as NewtonStretch;

@@ -34,27 +34,19 @@
 import { pseudoInverseApply, svd, type SvdWorkspace } from '../math/linalg';
 import {
   beginJacobianStep,
-  blockLimitPushers,
   createJacobianWorkspace,
   finishJacobianStep,
-  halveStep,
-  LIMIT_PASSES,
+  jacobianDirection,
   setManipulabilityFromSigma,
   type JacobianStepTrace,
   type JacobianWorkspace,
 } from './jacobianCommon';
-import { beyondReach, newtonStep, retryNewton } from './newtonStretch';
 import type { IkProblem, Solver, SolverOptions } from './types';
 
 /** Δθ = J† e into ws.dq, with singular values below cutoff·σ_max dropped. */
-function pseudoInverseDirection(ws: JacobianWorkspace, options: SolverOptions): void {
+function pseudoInverseDirection(_problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions): void {
   const res = svd(ws.J, ws.m, ws.n, ws.svd as SvdWorkspace);
   pseudoInverseApply(ws.dq, res, ws.e, options.cutoff);
-}
-
-/** This step's Δθ: the Newton step when `stretch` (the target is out of reach) and it exists, else J†e. */
-function direction(problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions, stretch: boolean): void {
-  if (!(stretch && newtonStep(problem, ws, options))) pseudoInverseDirection(ws, options);
 }
 
 export const pseudoInverseSolver: Solver = {
@@ -66,13 +58,11 @@ export const pseudoInverseSolver: Solver = {
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as JacobianWorkspace;
     beginJacobianStep(problem, ws, null);
-    const stretch = beyondReach(problem, ws);
-    direction(problem, ws, options, stretch);
-    // joints pushing against a limit: zero their columns and recompute (jacobianCommon.ts)
-    for (let pass = 0; pass < LIMIT_PASSES && blockLimitPushers(problem, ws) > 0; pass++) direction(problem, ws, options, stretch);
+    // J†e, or out of reach the Newton step; limit passes (jacobianCommon.ts)
+    jacobianDirection(problem, ws, options, pseudoInverseDirection);
     // a Newton step needs no SVD; the trace's σ and manipulability still do
     if (ws.newton !== null && ws.newton.taken) svd(ws.J, ws.m, ws.n, ws.svd as SvdWorkspace);
     setManipulabilityFromSigma(ws, ws.sigma as Float64Array);
-    return finishJacobianStep(problem, ws, options, null, stretch ? retryNewton : halveStep);
+    return finishJacobianStep(problem, ws, options);
   },
 };

@@ -51,16 +51,13 @@
 import { svd, type SvdWorkspace } from '../math/linalg';
 import {
   beginJacobianStep,
-  blockLimitPushers,
   createJacobianWorkspace,
   finishJacobianStep,
-  halveStep,
-  LIMIT_PASSES,
+  jacobianDirection,
   setManipulabilityFromSigma,
   type JacobianStepTrace,
   type JacobianWorkspace,
 } from './jacobianCommon';
-import { beyondReach, newtonStep, retryNewton } from './newtonStretch';
 import type { IkProblem, Solver, SolverOptions } from './types';
 
 /** Singular values at or below this fraction of σ_max are skipped (their 1/σ is meaningless). */
@@ -148,11 +145,6 @@ function sdlsDirection(problem: IkProblem, ws: SdlsWorkspace, options: SolverOpt
   }
 }
 
-/** This step's Δθ: the Newton step when `stretch` (the target is out of reach) and it exists, else SDLS. */
-function direction(problem: IkProblem, ws: SdlsWorkspace, options: SolverOptions, stretch: boolean): void {
-  if (!(stretch && newtonStep(problem, ws, options))) sdlsDirection(problem, ws, options);
-}
-
 export const sdlsSolver: Solver = {
   name: 'sdls',
   options: ['gammaMax', 'maxStep', 'clampDistance'],
@@ -163,13 +155,11 @@ export const sdlsSolver: Solver = {
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as SdlsWorkspace;
     beginJacobianStep(problem, ws, options);
-    const stretch = beyondReach(problem, ws);
-    direction(problem, ws, options, stretch);
-    // joints pushing against a limit: zero their columns and recompute (jacobianCommon.ts)
-    for (let pass = 0; pass < LIMIT_PASSES && blockLimitPushers(problem, ws) > 0; pass++) direction(problem, ws, options, stretch);
+    // SDLS, or out of reach the Newton step; limit passes (jacobianCommon.ts)
+    jacobianDirection(problem, ws, options, sdlsDirection);
     // a Newton step needs no SVD; the trace's σ and manipulability still do
     if (ws.newton !== null && ws.newton.taken) svd(ws.J, ws.m, ws.n, ws.svd as SvdWorkspace);
     setManipulabilityFromSigma(ws, ws.sigma as Float64Array);
-    return finishJacobianStep(problem, ws, options, null, stretch ? retryNewton : halveStep);
+    return finishJacobianStep(problem, ws, options);
   },
 };
