@@ -262,8 +262,9 @@ describe('unreachable targets behind generated 100-joint snakes', () => {
     azimuth: fc.double({ min: Math.PI - 0.3, max: Math.PI + 0.3, noNaN: true }),
   });
   for (const solver of SOLVERS) {
-    it(`${solver.name} ends within 1e-3 m of the closest reachable distance within 100 iterations`, () => {
+    it(`${solver.name} ends within 1e-3 m of the closest reachable distance within 100 iterations, no Newton step longer than maxStep`, () => {
       const gaps: number[] = [];
+      let longestNewton = 0;
       fc.assert(fc.property(arbCase, ({ lengths, elevation, azimuth }) => {
         const sk = new Skeleton({
           format: 'kinematics-chain/1', name: 'generated',
@@ -272,13 +273,25 @@ describe('unreachable targets behind generated 100-joint snakes', () => {
         });
         const R = lengths.reduce((a, b) => a + b, 0), d = 1.5 * R;
         const t = [d * Math.cos(elevation) * Math.cos(azimuth), d * Math.cos(elevation) * Math.sin(azimuth), d * Math.sin(elevation)];
-        const { result } = solveFromZero(sk, [{ position: t }], solver, { maxIterations: 100 });
+        sk.q.fill(0);
+        sk.forward();
+        const result = solve(makeProblem(sk, [{ position: t }]), solver, { maxIterations: 100 }, {
+          onStep: (trace) => {
+            if (!trace.jacobian!.newton) return;
+            // the trust region of newtonStretch.ts newtonStep: |Δθ| ≤ maxStep (0.5), also where H curves down
+            let dd = 0;
+            for (const x of trace.jacobian!.dq) dd += x * x;
+            if (Math.sqrt(dd) > longestNewton) longestNewton = Math.sqrt(dd);
+          },
+        });
         expect(allFinite(result.q)).toBe(true);
         gaps.push(result.positionError - closestReachable('snake', t, R, sk));
       }), { numRuns: 100, seed: 77 });
       gaps.sort((a, b) => a - b);
       expect(gaps[0]).toBeGreaterThan(-1e-9);
       expect(gaps[gaps.length - 1]).toBeLessThanOrEqual(1e-3);
+      expect(longestNewton).toBeGreaterThan(0);
+      expect(longestNewton).toBeLessThanOrEqual(0.5 * (1 + 1e-12));
     });
   }
 });

@@ -35,8 +35,9 @@
  * singular solutions", Comput. Optim. Appl. 28, 2004: μ proportional to the gradient's norm gives
  * superlinear convergence while μ → 0; with H ⪰ 0 it also bounds |Δθ| ≤ ‖Jᵀe‖/μ = maxStep, a trust
  * region of the clamp's size). H is solved in O(n) (newtonDirection). Where H + μI is not positive
- * definite (far from stretched H has negative curvature: the straight start is a saddle), μ is
- * raised, ×4 at a time, until it is (newtonStep; the classic shift of modified Newton methods). A
+ * definite (far from stretched H has negative curvature: the straight start is a saddle), or where
+ * the step would be longer than maxStep, μ is raised, ×4 at a time, until it is positive definite
+ * and the step within that trust region (newtonStep; the shift of modified Newton methods). A
  * rejected step is retried as a Newton step with μ raised further (×2, ×4, …, as Levenberg–Marquardt
  * raises its damping: retryNewton). The method's own step is taken out of reach only where no shift
  * helps (H of zero scale: nothing moves the effector). Reachable targets never get here, so there
@@ -45,11 +46,12 @@
  *
  * Measured (the benchmark's unreachable targets, straight start, 100 iterations, within 1e-3 m of
  * the closest reachable distance): every method stretches 100 % on planar3, planar10, spatial7 and
- * snake100, and 86 % on snake1000 (100 % with 300 iterations; a 1000-joint chain straightens slowly,
- * the Hessian's condition number growing like n²). The first version took the method's own step
- * wherever H + μI was not positive definite; those Gauss–Newton steps bent the chain into hairpins
- * (two neighbouring joints at ±π about crossed axes, a local minimum 2× that link's length short) on
- * 1–6 % of snake100's targets, and on snake1000 left 14–20 % unstretched after 100 iterations.
+ * snake100, and 94 % on snake1000 (100 % with 200 iterations; the six left slide slowly along a
+ * shallow valley, the second joint turned past the vertical). The first version took the method's
+ * own step wherever H + μI was not positive definite; those Gauss–Newton steps bent the chain into
+ * hairpins (two neighbouring joints at ±π about crossed axes, a local minimum 2× that link's length
+ * short) on 1–6 % of snake100's targets. Without the trust region, 86 % on snake1000: the first step
+ * coiled the straight chain (see newtonStep).
  *
  * The trace says which step was taken: trace.jacobian.newton (true for a Newton step) and
  * trace.jacobian.mu (its μ; 0 otherwise), set on every step (jacobianCommon.ts completeTrace).
@@ -150,12 +152,21 @@ export function newtonStep(problem: IkProblem, ws: JacobianWorkspace, options: S
   let gg = 0;
   for (let v = 0; v < ws.n; v++) gg += g[v] * g[v];
   path.scalars[0] = Math.sqrt(Math.sqrt(gg) / options.maxStep); // √μ
-  // H + μI not positive definite: H curves down more steeply than −μ somewhere (far from
-  // stretched; the straight start is a saddle). Shift further, μ ×4 at a time from at least
-  // 10⁻³ max|H_kk|, until it is (Nocedal & Wright, "Numerical Optimization", 2nd ed., §3.4,
-  // Algorithm 3.3, "Cholesky with added multiple of the identity").
+  // Where H ⪰ 0, |Δθ| ≤ ‖Jᵀe‖/μ = maxStep. Where H curves down (far from stretched; the straight
+  // start is a saddle), H + μI may not be positive definite, or Δθ may be far longer: the first step
+  // from the straight start bent a 1000-joint snake by 170 rad in all (a coil that 100 iterations
+  // did not undo), within the clamp on each joint. So μ is raised, ×4 at a time from at least
+  // 10⁻³ max|H_kk|, until H + μI is positive definite (Nocedal & Wright, "Numerical Optimization",
+  // 2nd ed., §3.4, Algorithm 3.3, "Cholesky with added multiple of the identity") and |Δθ| ≤ maxStep
+  // (the trust region of that radius; ibid. §4.3: its solution is (H + μI)Δθ = Jᵀe with μ ≥ 0 and
+  // H + μI positive semi-definite).
+  const radius2 = options.maxStep * options.maxStep;
   for (let k = 0; k < MAX_SHIFTS; k++) {
-    if (newtonDirection(problem, ws)) return true;
+    if (newtonDirection(problem, ws)) {
+      let xx = 0;
+      for (let v = 0; v < ws.n; v++) xx += ws.dq[v] * ws.dq[v];
+      if (xx <= radius2) return true;
+    }
     raiseNewtonDamping(path, 2); // √μ·2
   }
   return false;
