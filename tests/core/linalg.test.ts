@@ -549,6 +549,25 @@ describe('svd', () => {
     );
   });
 
+  it('rank-deficient: no sweeps spent on the noise column (6×7 with two zero columns, as SDLS makes them)', () => {
+    // SDLS zeroes the columns of joints blocked at a limit; with two of them a 6×7 J has rank 5, and
+    // one working column of Jᵀ shrinks to rounding noise. Rotating that noise never satisfies the
+    // relative test, so it must be recognised as negligible: random full-rank 6×7 matrices take 5–7
+    // sweeps, and these should too (rotating the noise on took 13–15).
+    fc.assert(
+      fc.property(fc.integer(), fc.integer({ min: 0, max: 6 }), fc.integer({ min: 1, max: 6 }), (seed, a, shift) => {
+        const J = randomMatrix(seed, 6, 7);
+        const b = (a + shift) % 7;
+        for (let i = 0; i < 6; i++) J[i * 7 + a] = J[i * 7 + b] = 0;
+        const s = svd(J, 6, 7, createSvdWorkspace(6, 7));
+        checkSvd(J, 6, 7, s);
+        expect(s.sigma[5]).toBe(0);
+        expect(s.sweeps).toBeLessThanOrEqual(8);
+      }),
+      { numRuns: 100 },
+    );
+  });
+
   it('zero matrices: σ = 0, U and V orthonormal, no NaN', () => {
     for (const [m, n] of [...SHAPES, [3, 1000] as [number, number], [1000, 3] as [number, number]]) {
       const J = new Float64Array(m * n);

@@ -559,8 +559,22 @@ export function svd(J: Float64Array, m: number, n: number, ws: SvdWorkspace): Sv
   // ── 2. Sweeps: rotate each column pair (i, j) until |wᵢ·wⱼ| ≤ tol·‖wᵢ‖‖wⱼ‖ for all pairs. ──
   // tol = p·ε [DV]: the relative test makes small singular values as accurate as large ones.
   const tol = Math.max(p, 4) * EPS;
-  // Columns with ‖w‖² below this are negligible (the entries were scaled to ≤ 2): skip them.
-  const negligible2 = 1e-290;
+  // Columns with ‖w‖ ≤ ½·p·ε·max_c ‖aᶜ‖ (the norms at the start) are negligible: skip them. Where J is
+  // rank-deficient, one column becomes rounding noise, and the relative test never passes for noise:
+  // each sweep rotates it again and only shrinks it by about ε, so the sweeps went on until it fell
+  // below an absolute 1e-145 (measured on the rank-5 panda Jacobians that SDLS factors when two
+  // joints are blocked at a limit: 12–15 sweeps instead of 6). Such a column is flushed to σ = 0 in
+  // step 3 anyway: a column's norm never exceeds σmax, so max_c ‖aᶜ‖ ≤ σmax and the bound is half the
+  // flush threshold; skipping its rotations moves the other columns by at most its norm. The floor
+  // 1e-290 keeps α, β out of underflow (the zero matrix).
+  let maxColumn2 = 0;
+  for (let c = 0; c < q; c++) {
+    const oc = c * p;
+    let s = 0;
+    for (let k = 0; k < p; k++) s += W[oc + k] * W[oc + k];
+    if (s > maxColumn2) maxColumn2 = s;
+  }
+  const negligible2 = Math.max(1e-290, 0.25 * p * p * EPS * EPS * maxColumn2);
   let sweeps = 0;
   let converged = q <= 1;
   while (!converged && sweeps < ws.maxSweeps) {
@@ -584,14 +598,23 @@ export function svd(J: Float64Array, m: number, n: number, ws: SvdWorkspace): Sv
         if (alpha < negligible2 || beta < negligible2) continue;
         if (Math.abs(gamma) <= tol * Math.sqrt(alpha) * Math.sqrt(beta)) continue;
         rotations++;
-        // The rotation that diagonalizes the Gram matrix [GVL §8.5, 2×2 symmetric Schur]:
-        //   ζ = (β − α) / 2γ,  t = tan θ = sign(ζ) / (|ζ| + √(1 + ζ²)),  c = 1/√(1 + t²),  s = c·t.
-        // t is the smaller root of t² + 2ζt − 1 = 0, so |θ| ≤ π/4. For huge ζ, t ≈ 1/(2ζ).
-        const zeta = (beta - alpha) / (2 * gamma);
-        const az = Math.abs(zeta);
-        let t = az > 1e150 ? 0.5 / az : 1 / (az + Math.sqrt(1 + az * az));
-        if (zeta < 0) t = -t;
-        const cs = 1 / Math.sqrt(1 + t * t);
+        // The rotation that diagonalizes the Gram matrix [GVL §8.5, 2×2 symmetric Schur]: with
+        // ζ = (β − α) / 2γ, t = tan θ = sign(ζ) / (|ζ| + √(1 + ζ²)), the smaller root of
+        // t² + 2ζt − 1 = 0 (|θ| ≤ π/4), c = 1/√(1 + t²), s = c·t. The same numbers, with d = β − α and
+        // ρ = √(d² + 4γ²) = |2γ|·√(1 + ζ²) (multiply through by |2γ|):
+        //   t = sign(d) · 2γ / (|d| + ρ),   c = √((ρ + |d|) / 2ρ)   (= cos θ, as cos 2θ = |d|/ρ),   s = c·t.
+        // No cancellation (only sums of non-negative terms), and a chain of two square roots and one
+        // division (t is computed beside it) instead of three divisions and two square roots: that
+        // chain, more than the vector loops, is what a rotation of short columns waits for (6×7 panda
+        // Jacobians: 3.1 µs an SVD instead of 3.9).
+        // ρ > 0: ρ ≥ |d|, and for d = 0 ρ = 2|γ| > 2·tol·α, where α ≥ negligible2 ≥ 1e-76 (after the
+        // scaling max|entry| ≥ 2⁻⁷⁴, see step 1), so 4γ² does not underflow.
+        const d = beta - alpha;
+        const ad = Math.abs(d);
+        const rho = Math.sqrt(d * d + 4 * gamma * gamma);
+        let t = (2 * gamma) / (ad + rho);
+        if (d < 0) t = -t;
+        const cs = Math.sqrt((rho + ad) / (2 * rho));
         const sn = cs * t;
         // [wᵢ wⱼ] ← [wᵢ wⱼ]·[c s; −s c]: wᵢ ← c·wᵢ − s·wⱼ,  wⱼ ← s·wᵢ + c·wⱼ.
         for (let k = 0; k < p; k++) {
