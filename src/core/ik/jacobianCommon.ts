@@ -35,7 +35,7 @@ import { analyticJacobian } from '../chain/jacobian';
 import { JointKind, type Skeleton } from '../chain/skeleton';
 import { choleskyFactor, jjt, type SvdWorkspace } from '../math/linalg';
 import { orientationAngle, writeOrientationError } from './goals';
-import { beyondReach, newtonStep, newtonStretchOf, retryNewton, type NewtonStretch } from './newtonStretch';
+import { beyondReach, negativeCurvature, newtonStep, newtonStretchOf, retryNewton, type NewtonStretch } from './newtonStretch';
 import type { IkProblem, SolverName, SolverOptions, StepTrace } from './types';
 
 /** A StepTrace whose `jacobian` record is always there (a JacobianRecord). */
@@ -88,8 +88,10 @@ export interface JacobianWorkspace {
   readonly colScratch: Float64Array;
   /** the joint variables before the step (to undo a step that made things worse) */
   readonly qBefore: Float64Array;
-  /** scratch of length n for escapeSaddle (the curvatures S_vv) */
+  /** scratch of length n for escapeSaddle (the curvatures H_vv, then the step it replaces) */
   readonly curvature: Float64Array;
+  /** scratch of length n for escapeSaddle (the direction it tries) */
+  readonly escape: Float64Array;
   /** per goal: the factor its position error was clamped by this step (1 = not clamped) */
   readonly goalClamp: Float64Array;
   /** the merit Φ at the start of the step and after the step tried last (see `merit` and finishJacobianStep) */
@@ -136,6 +138,8 @@ export class JacobianRecord {
   newton = false;
   /** that step's μ (0 when `newton` is false); DLS's `lambda` is then √μ */
   mu = 0;
+  /** whether Δθ is a turn along a direction of negative curvature, the method's own step having made no progress (escapeSaddle) */
+  saddle = false;
   #ws: JacobianWorkspace | null = null;
 
   constructor(
@@ -181,7 +185,7 @@ export function createJacobianWorkspace(problem: IkProblem, solver: SolverName, 
   // array above 64 bytes costs about a microsecond to allocate, which adds up when a workspace is made
   // per solve).
   const svdSize = spec.svd ? m * r + r + n * r + m * n + r * r + r : 0;
-  const pool = new Float64Array(m * n + 3 * m + 4 * n + 2 * m * m + G + (traceSigma ? r : 0) + (lazy ? 2 * m * m + m : 0) + svdSize);
+  const pool = new Float64Array(m * n + 3 * m + 5 * n + 2 * m * m + G + (traceSigma ? r : 0) + (lazy ? 2 * m * m + m : 0) + svdSize);
   let used = 0;
   const take = (length: number): Float64Array => pool.subarray(used, (used += length));
   const J = take(m * n);
@@ -216,6 +220,7 @@ export function createJacobianWorkspace(problem: IkProblem, solver: SolverName, 
     colScratch: take(n),
     qBefore: take(n),
     curvature: take(n),
+    escape: take(n),
     goalClamp: take(G),
     meritBefore: 0,
     meritAfter: 0,
@@ -361,6 +366,7 @@ export function beginJacobianStep(problem: IkProblem, ws: JacobianWorkspace, opt
   ws.meritBefore = 0.5 * phi;
   if (ws.spectrum) ws.spectrum.fresh = false;
   if (ws.newton !== null) ws.newton.taken = false; // no Newton step yet this iteration
+  ws.trace.jacobian.saddle = false;
   let s = 0;
   for (let i = 0; i < ws.m; i++) s += e[i] * e[i];
   ws.errorNorm = Math.sqrt(s);
@@ -590,13 +596,18 @@ export const SADDLE_PROGRESS = 1e-6;
  * method stands still: the straight chain with its target straight behind it is the standard case
  * (e lies along the chain, every column of J across it, so Jᵀe = 0). The second-order term that
  * Gauss–Newton drops tells which way is down: for a rotation about the world axis a through o,
- * r = p − o, the merit's curvature is (JᵀJ)_vv + S_vv with
+ * r = p − o, the merit's curvature is H_vv = (JᵀJ)_vv + S_vv with
  *   S_vv = Σ_g w_g² s_g (t_g − p_g)·(r − a (a·r))      (∂²p/∂θ² = a (a·r) − r)
- * and S_vv < 0 (here −|e|·|r|) means that turning joint v lowers the error at second order however it
- * turns (Nocedal & Wright, "Numerical Optimization", §4.3 on directions of negative curvature). So
- * from the start of the step, the variable with the most negative S_vv is turned by options.maxStep
- * (halved up to BACKTRACKS times until the merit falls below what the ordinary step reached). Only
- * tried after a step that made (almost) no progress, so it never changes an ordinary iteration.
+ * and H_vv < 0 means that turning joint v lowers the error at second order however it turns
+ * (Nocedal & Wright, "Numerical Optimization", §4.3 on directions of negative curvature): with the
+ * target behind the straight chain's root, every joint; with it on the chain's line short of the tip,
+ * every joint beyond the target. So from the start of the step, the variable with the most negative
+ * H_vv is turned by options.maxStep (halved up to BACKTRACKS times until the merit falls below what
+ * the ordinary step reached, then the other way). Where no single variable curves down (the target
+ * between the last joint and the tip: only folding the chain helps) and there is one position goal,
+ * the direction is H's eigenvector of its most negative eigenvalue instead (./newtonStretch.ts
+ * negativeCurvature). Only tried after a step that made (almost) no progress, so it never changes
+ * an ordinary iteration.
  * Returns whether it was taken (then the skeleton, ws.dq and the trace's errors and step scale are
  * set; otherwise the state of the ordinary step is restored).
  */
@@ -641,25 +652,56 @@ function escapeSaddle(problem: IkProblem, ws: JacobianWorkspace, options: Solver
       }
     }
   }
-  for (let v = 0; v < ws.n; v++) if (!problem.locked[v] && S[v] < bestCurvature) { bestCurvature = S[v]; best = v; }
-  // negligible curvature (rounding): not a saddle
+  // the whole curvature: plus (JᵀJ)_vv, the goals' rows of J (the position rows with this step's clamp factors)
+  const { J, n } = ws;
+  for (let g = 0; g < problem.goals.length; g++) {
+    const r0 = ws.goalRow[g], rows = ws.goalRows[g], clamp = ws.goalClamp[g];
+    for (let r = r0; r < r0 + rows; r++) {
+      const k = r < r0 + 3 ? clamp : 1;
+      for (let v = 0; v < n; v++) S[v] += k * J[r * n + v] * J[r * n + v];
+    }
+  }
+  for (let v = 0; v < n; v++) if (!problem.locked[v] && S[v] < bestCurvature) { bestCurvature = S[v]; best = v; }
+  // The direction: that variable alone; where none curves down (beyond rounding), for one position
+  // goal, H's eigenvector of its most negative eigenvalue (./newtonStretch.ts negativeCurvature)
+  const dir = ws.escape;
+  let found = false;
+  let turn = options.maxStep;
   if (best >= 0 && bestCurvature < -1e-9 * ws.reach * ws.reach) {
-    // turn toward the side with room (a variable on its upper limit turns down)
-    let turn = options.maxStep;
+    dir.fill(0);
+    dir[best] = 1;
+    found = true;
+    // turn toward the side with room first (a variable on its upper limit turns down)
     if (!ws.wraps[best] && sk.q[best] + 0.5 * turn > sk.upper[best]) turn = -turn;
+  } else if (ws.newton !== null && negativeCurvature(problem, ws, dir)) {
+    found = true;
+    // downhill first, if the gradient Jᵀe tells (dir·Jᵀe < 0: turn the other way)
+    let slope = 0;
+    for (let v = 0; v < n; v++) {
+      let g = 0;
+      for (let r = 0; r < ws.m; r++) g += J[r * n + v] * ws.e[r];
+      slope += g * dir[v];
+    }
+    if (slope < 0) turn = -turn;
+  }
+  if (found) {
     S.set(dq); // the ordinary step, in case the escape is not taken
-    dq.fill(0);
-    for (let k = 0; k <= BACKTRACKS; k++, turn *= 0.5) {
-      dq[best] = turn;
-      applyStepWithinLimits(sk, dq, ws.wraps);
-      sk.forward();
-      merit(problem, ws);
-      if (ws.meritAfter < keptMerit) {
-        ws.trace.jacobian.stepScale = 1;
-        if (ws.newton !== null) ws.newton.taken = false; // Δθ is this turn, not a Newton step
-        return true;
+    // by options.maxStep along dir, halved up to BACKTRACKS times; then the other way
+    for (let side = 0; side < 2; side++, turn = -turn) {
+      let t = turn;
+      for (let k = 0; k <= BACKTRACKS; k++, t *= 0.5) {
+        for (let v = 0; v < n; v++) dq[v] = t * dir[v];
+        applyStepWithinLimits(sk, dq, ws.wraps);
+        sk.forward();
+        merit(problem, ws);
+        if (ws.meritAfter < keptMerit) {
+          ws.trace.jacobian.stepScale = 1;
+          ws.trace.jacobian.saddle = true;
+          if (ws.newton !== null) ws.newton.taken = false; // Δθ is this turn, not a Newton step
+          return true;
+        }
+        sk.q.set(ws.qBefore);
       }
-      sk.q.set(ws.qBefore);
     }
     dq.set(S);
   }

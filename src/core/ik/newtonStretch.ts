@@ -81,6 +81,8 @@ export interface NewtonStretch {
   readonly u: Float64Array;
   readonly d: Float64Array;
   readonly rho: Float64Array;
+  /** per path variable: the right-hand side r of (H + μI) x = r (Jᵀe for a Newton step) */
+  readonly rhs: Float64Array;
   /** the 3×3 matrix A and 3-vector a of the elimination */
   readonly A: Float64Array;
   readonly a: Float64Array;
@@ -121,7 +123,7 @@ export function newtonStretchOf(problem: IkProblem): NewtonStretch | null {
     variable: Int32Array.from(variable), joint: Int32Array.from(joint), rotation: Uint8Array.from(rotation),
     root: joints.length > 0 ? joints[0] : -1,
     reach: sk.reachUpperBound(problem.goals[0].effector),
-    f: new Float64Array(3 * K), u: new Float64Array(3 * K), d: new Float64Array(K), rho: new Float64Array(K),
+    f: new Float64Array(3 * K), u: new Float64Array(3 * K), d: new Float64Array(K), rho: new Float64Array(K), rhs: new Float64Array(K),
     A: new Float64Array(9), a: new Float64Array(3), scalars: new Float64Array(3),
     taken: false,
   };
@@ -227,15 +229,33 @@ export function retryNewton(problem: IkProblem, ws: JacobianWorkspace, _options:
  */
 export function newtonDirection(problem: IkProblem, ws: JacobianWorkspace): boolean {
   const path = ws.newton as NewtonStretch;
+  const { J, e, n } = ws;
+  generators(problem, ws);
+  // the right side Jᵀe
+  for (let k = 0; k < path.variable.length; k++) {
+    const v = path.variable[k];
+    path.rhs[k] = J[v] * e[0] + J[n + v] * e[1] + J[2 * n + v] * e[2];
+  }
+  path.scalars[1] = path.scalars[0] * path.scalars[0];
+  path.taken = path.scalars[2] > 0 && eliminate(ws, path);
+  if (!path.taken) return false;
+  substitute(ws, path, ws.dq);
+  return true;
+}
+
+/**
+ * The generators f_k = c_k − e × ã_k of H (see newtonDirection) into path.f, and the scale of H's
+ * diagonal, max|H_kk| = max|f_k·c_k|, into path.scalars[2].
+ */
+function generators(problem: IkProblem, ws: JacobianWorkspace): void {
+  const path = ws.newton as NewtonStretch;
   const sk = problem.skeleton;
-  const { J, e, dq, blocked, n } = ws;
+  const { J, e, blocked, n } = ws;
   const L = sk.linkFrame, axis = sk.axis;
-  const { variable, rotation, joint, f, u, d, rho } = path;
-  const K = variable.length;
+  const { variable, rotation, joint, f } = path;
   const ex = e[0], ey = e[1], ez = e[2];
-  // generators f_k = c_k − e × ã_k, and the scale of H's diagonal H_kk = f_k·c_k
   let maxDiag = 0;
-  for (let k = 0; k < K; k++) {
+  for (let k = 0; k < variable.length; k++) {
     const v = variable[k];
     const cx = J[v], cy = J[n + v], cz = J[2 * n + v];
     let fx = cx, fy = cy, fz = cz;
@@ -251,19 +271,19 @@ export function newtonDirection(problem: IkProblem, ws: JacobianWorkspace): bool
     const diag = Math.abs(fx * cx + fy * cy + fz * cz);
     if (diag > maxDiag) maxDiag = diag;
   }
-  path.scalars[1] = path.scalars[0] * path.scalars[0];
   path.scalars[2] = maxDiag;
-  path.taken = maxDiag > 0 && eliminate(ws, path);
-  if (!path.taken) return false;
-  // forward substitution from the root
-  dq.fill(0);
+}
+
+/** After eliminate: the forward substitution from the root, x_k = (ρ_k − u_k·P_k) / d_k, into out (by variable; 0 off the path). */
+function substitute(ws: JacobianWorkspace, path: NewtonStretch, out: Float64Array): void {
+  const { variable, f, u, d, rho } = path;
+  out.fill(0);
   let Px = 0, Py = 0, Pz = 0;
-  for (let k = 0; k < K; k++) {
+  for (let k = 0; k < variable.length; k++) {
     const x = (rho[k] - (u[3 * k] * Px + u[3 * k + 1] * Py + u[3 * k + 2] * Pz)) / d[k];
-    dq[variable[k]] = x;
+    out[variable[k]] = x;
     Px += f[3 * k] * x; Py += f[3 * k + 1] * x; Pz += f[3 * k + 2] * x;
   }
-  return true;
 }
 
 /**
@@ -271,7 +291,7 @@ export function newtonDirection(problem: IkProblem, ws: JacobianWorkspace): bool
  * pivot is not above 10⁻¹² of the diagonal's scale (H + μI is not positive definite, to rounding).
  */
 function eliminate(ws: JacobianWorkspace, path: NewtonStretch): boolean {
-  const { J, e, n } = ws;
+  const { J, n } = ws;
   const { variable, f, u, d, rho, A, a } = path;
   const mu = path.scalars[1];
   const floor = 1e-12 * (path.scalars[2] + mu);
@@ -286,8 +306,7 @@ function eliminate(ws: JacobianWorkspace, path: NewtonStretch): boolean {
     const uz = cz + A[6] * fx + A[7] * fy + A[8] * fz;
     const dk = mu + fx * ux + fy * uy + fz * uz;
     if (!(dk > floor)) return false;
-    const r = cx * e[0] + cy * e[1] + cz * e[2]; // (Jᵀe)_k
-    const rk = r - (fx * a[0] + fy * a[1] + fz * a[2]);
+    const rk = path.rhs[k] - (fx * a[0] + fy * a[1] + fz * a[2]);
     u[3 * k] = ux; u[3 * k + 1] = uy; u[3 * k + 2] = uz; d[k] = dk; rho[k] = rk;
     // A ← A − u uᵀ/d, a ← a + u ρ/d
     const sx = ux / dk, sy = uy / dk, sz = uz / dk;
@@ -297,4 +316,73 @@ function eliminate(ws: JacobianWorkspace, path: NewtonStretch): boolean {
     a[0] += sx * rk; a[1] += sy * rk; a[2] += sz * rk;
   }
   return true;
+}
+
+/**
+ * For jacobianCommon.ts escapeSaddle, where no single joint's turn has negative curvature: a
+ * direction of negative curvature of the merit ½|e|² for one position goal, H's eigenvector of its
+ * most negative eigenvalue, into out (by variable, 0 off the path, largest |component| 1). Returns
+ * false where H has no eigenvalue below −10⁻⁹ max|H_kk| (then there is none to follow).
+ *
+ * The straight chain with its target on its own line, between the last joint and the tip, is such
+ * a point: Jᵀe = 0, and turning any one joint moves the tip away, but folding the chain (the last
+ * joints one way, the first ones back) brings it closer.
+ *
+ * H + μI is positive definite exactly when μ > −λ_min (Sylvester's law of inertia: the elimination's
+ * pivots d_k are then all positive; Golub & Van Loan §4.2), so bisection on μ brackets λ_min; then
+ * inverse iteration, x ← (H + μI)⁻¹ x with μ just above −λ_min, turns any start toward its
+ * eigenvector (Golub & Van Loan §8.2.2). Each test and each solve is one O(n) elimination.
+ */
+export function negativeCurvature(problem: IkProblem, ws: JacobianWorkspace, out: Float64Array): boolean {
+  const path = ws.newton as NewtonStretch;
+  const { variable, rhs, f } = path;
+  const K = variable.length;
+  const { J, n, blocked } = ws;
+  generators(problem, ws);
+  const scale = path.scalars[2];
+  if (!(scale > 0)) return false;
+  rhs.fill(0);
+  // (μ through path.scalars[1], as everywhere here: V8 boxes a double passed to a function)
+  path.scalars[1] = 1e-9 * scale;
+  if (eliminate(ws, path)) return false; // H has no (significantly) negative eigenvalue
+  // a shift that makes H + μI positive definite (×4 from 10⁻³ of the scale), then bisection
+  let lo = 1e-9 * scale, hi = 1e-3 * scale;
+  for (let k = 0; k < 40; k++) {
+    path.scalars[1] = hi;
+    if (eliminate(ws, path)) break;
+    lo = hi;
+    hi *= 4;
+  }
+  for (let k = 0; k < 40 && hi - lo > 1e-6 * hi; k++) {
+    const mid = 0.5 * (lo + hi);
+    path.scalars[1] = mid;
+    if (eliminate(ws, path)) hi = mid; else lo = mid;
+  }
+  // inverse iteration from x = 1 on every free variable of the path, μ = hi
+  for (let k = 0; k < K; k++) rhs[k] = blocked[variable[k]] ? 0 : 1;
+  path.scalars[1] = hi;
+  for (let it = 0; it < 3; it++) {
+    if (!eliminate(ws, path)) return false;
+    substitute(ws, path, out);
+    let big = 0;
+    for (let k = 0; k < K; k++) big = Math.max(big, Math.abs(out[variable[k]]));
+    if (!(big > 0 && big < Infinity)) return false;
+    for (let k = 0; k < K; k++) { out[variable[k]] /= big; rhs[k] = out[variable[k]]; }
+  }
+  // its curvature xᵀHx, with (Hx)_k = f_k·Q_k + c_k·P_k, Q_k = Σ_{l≥k} c_l x_l, P_k = Σ_{l<k} f_l x_l
+  let Qx = 0, Qy = 0, Qz = 0;
+  for (let k = 0; k < K; k++) {
+    const v = variable[k], x = out[v];
+    Qx += J[v] * x; Qy += J[n + v] * x; Qz += J[2 * n + v] * x;
+  }
+  let Px = 0, Py = 0, Pz = 0, xHx = 0, xx = 0;
+  for (let k = 0; k < K; k++) {
+    const v = variable[k], x = out[v];
+    const cx = J[v], cy = J[n + v], cz = J[2 * n + v];
+    xHx += x * (f[3 * k] * Qx + f[3 * k + 1] * Qy + f[3 * k + 2] * Qz + cx * Px + cy * Py + cz * Pz);
+    xx += x * x;
+    Qx -= cx * x; Qy -= cy * x; Qz -= cz * x;
+    Px += f[3 * k] * x; Py += f[3 * k + 1] * x; Pz += f[3 * k + 2] * x;
+  }
+  return xHx < -1e-9 * scale * xx;
 }
