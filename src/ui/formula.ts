@@ -60,6 +60,11 @@ export class FormulaPanel {
     const it = c.iteration();
     const head = title(c.mode === 'step' && c.main!.sub > 0 ? `Iteration ${it + 1}, joint update ${c.main!.sub}` : `Iteration ${it}`);
     const errs = note('error ', n(num(t.errorBefore, 3)), ' m → ', n(num(t.errorAfter, 3)), ' m');
+    // CCD and FABRIK: the iteration alone made no progress (a saddle, such as the straight chain with
+    // its target on its own line), so it ended with a turn where ½|e|² curves down (core/ik/jacobianCommon.ts leaveSaddle)
+    if (t.saddle && (t.substeps || t.fabrik) && !(c.mode === 'step' && c.main!.sub > 0)) {
+      return [head, note(h('span', { class: 'kp-clamp' }, 'saddle'), ': no joint could bring the effector closer on its own (it and the target lie on one line through every joint), so the chain turned where ½|e|² curves down'), errs];
+    }
     if (t.substeps && t.substeps.length) return [head, ...this.ccd(t.substeps[t.substeps.length - 1]), errs];
     const a = (t as AnalyticStepTrace).analytic;
     if (a) return [head, ...this.analytic(a), errs];

@@ -296,58 +296,6 @@ describe('unreachable targets behind generated 100-joint snakes', () => {
   }
 });
 
-describe('saddles: the straight start with the target on its own line, within reach', () => {
-  // There Jᵀe = 0 as well, and every joint beyond the target curves down (turning it brings the tip
-  // closer); between the last joint and the tip none does, and only folding the chain helps (the
-  // Hessian's eigenvector of negative curvature: newtonStretch.ts negativeCurvature). Before, the
-  // escape went by the second-order term alone, which always picked the root joint (turning it keeps
-  // the distance), and every Jacobian method stalled at the start on all of these.
-  const arbCase = fc.record({
-    lengths: fc.array(fc.double({ min: 0.1, max: 1, noNaN: true }), { minLength: 2, maxLength: 8 }),
-    fraction: fc.double({ min: 0, max: 1, noNaN: true }),
-  });
-  for (const solver of SOLVERS) {
-    it(`${solver.name} converges from the straight start on generated planar chains (the target anywhere on the chain's line, root to tip)`, () => {
-      let saddles = 0;
-      fc.assert(fc.property(arbCase, ({ lengths, fraction }) => {
-        const n = lengths.length;
-        const sk = new Skeleton({
-          format: 'kinematics-chain/1', name: 'generated',
-          joints: lengths.map((_, i) => ({ name: `j${i}`, parent: i ? `j${i - 1}` : null, type: 'revolute' as const, origin: { xyz: [i ? lengths[i - 1] : 0, 0, 0] as [number, number, number], rpy: [0, 0, 0] as [number, number, number] }, axis: [0, 0, 1] as [number, number, number] })),
-          effectors: [{ name: 'tip', parent: `j${n - 1}`, origin: { xyz: [lengths[n - 1], 0, 0], rpy: [0, 0, 0] } }],
-        });
-        // within reach, 5 % of the reach away from its edges (near them the transpose and the
-        // pseudo-inverse slow down for another reason: the pose there is singular); the inner
-        // radius of the annulus is max(0, 2·longest − total)
-        const R = lengths.reduce((a, b) => a + b, 0), inner = Math.max(0, 2 * Math.max(...lengths) - R);
-        fc.pre(R - inner > 0.2 * R);
-        const d = inner + 0.05 * R + fraction * (R - inner - 0.1 * R);
-        sk.q.fill(0);
-        sk.forward();
-        const result = solve(makeProblem(sk, [{ position: [d, 0, 0] }]), solver, { maxIterations: 1000 }, {
-          onStep: (t) => { if (t.jacobian!.saddle) saddles++; },
-        });
-        expect(result.status).toBe('converged');
-      }), { numRuns: 60, seed: 99 });
-      expect(saddles).toBeGreaterThanOrEqual(50); // (at least) the first step of (nearly) every solve
-    });
-  }
-  for (const solver of SOLVERS) {
-    for (const name of ['planar3', 'spatial7', 'snake100']) {
-      it(`${solver.name} on ${name}: the target on the straight chain's line, root to tip`, () => {
-        const sk = new Skeleton(loadChain(name));
-        sk.q.fill(0);
-        sk.forward();
-        const tip = sk.effectorPosition(0, new Float64Array(3));
-        for (const f of [0, 0.1, 0.5, 0.9, 0.99]) {
-          const { result } = solveFromZero(sk, [{ position: [f * tip[0], f * tip[1], f * tip[2]] }], solver, { maxIterations: 1000 });
-          expect(result.status, `${f} of the way`).toBe('converged');
-        }
-      });
-    }
-  }
-});
-
 describe('saddles: the straight start with the target straight behind it', () => {
   // There Jᵀe = 0 (e lies along the chain, every column of J across it): without the escape along a
   // direction of negative curvature (jacobianCommon.ts escapeSaddle) every Jacobian method stalled

@@ -65,6 +65,7 @@
 import { JointKind, type Skeleton } from '../chain/skeleton';
 import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '../math/quaternion';
 import { recordDistance } from './goals';
+import { leaveSaddle, saddleWorkspace, SADDLE_PROGRESS, type SaddleScratch } from './jacobianCommon';
 import { ccdForward, createCcdFrames, type CcdFrames } from './ccdFrames';
 import type { CcdSubstep, IkProblem, Obstacle, Solver, SolverOptions, StepTrace } from './types';
 
@@ -139,6 +140,8 @@ export interface CcdWorkspace {
   carried: Float64Array;
   /** how forward kinematics after a sweep computes each joint's frames (ccdFrames.ts) */
   frames: CcdFrames;
+  /** for a sweep that made no progress: the way out of a saddle (jacobianCommon.ts leaveSaddle) */
+  saddle: SaddleScratch;
 }
 
 export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
@@ -158,7 +161,8 @@ export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
     updateKind: new Uint8Array(0),
     updateDirection: new Uint8Array(0),
     substeps: [],
-    trace: { solver: 'ccd', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, substeps: [] },
+    trace: { solver: 'ccd', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, substeps: [], saddle: false },
+    saddle: { ws: null, skeleton: null },
     effector: new Float64Array(0),
     effectorAxes: new Float64Array(0),
     builtLocked: new Uint8Array(sk.dof),
@@ -278,7 +282,7 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
     for (let k = start; k < end; k++) updateJoint(problem, ws, options, ws.updateCount - 1 - k);
     ccdForward(sk, ws.frames);
     recordDistance(problem, trace, true);
-    recordOrientation(problem, trace);
+    finishSweep(problem, ws, options, end);
     trace.substeps = start === 0 && end === ws.updateCount ? ws.substepsReversed : ws.substepsReversed.slice(start, end);
     return trace;
   }
@@ -299,9 +303,25 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
   if (!done) for (let u = start; u < end; u++) updateJoint(problem, ws, options, u);
   ccdForward(sk, ws.frames);
   recordDistance(problem, trace, true);
-  recordOrientation(problem, trace);
+  finishSweep(problem, ws, options, end);
   trace.substeps = start === 0 && end === ws.updateCount ? ws.substeps : ws.substeps.slice(start, end);
   return trace;
+}
+
+/**
+ * After a whole sweep (end = the update count) that made (almost) no progress: the way out of a
+ * saddle (jacobianCommon.ts leaveSaddle), such as the straight chain with its target on its own
+ * line, where every joint sees the effector and the target on one line through its pivot and no
+ * single turn helps, so the sweep leaves the chain as it is. Then the trace's errors after.
+ */
+function finishSweep(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions, end: number): void {
+  const trace = ws.trace;
+  trace.saddle = false;
+  if (end === ws.updateCount && trace.errorAfter > 0 && !(trace.errorAfter < (1 - SADDLE_PROGRESS) * trace.errorBefore)) {
+    trace.saddle = leaveSaddle(problem, saddleWorkspace(problem, ws.saddle, 'ccd'), options);
+    recordDistance(problem, trace, true);
+  }
+  recordOrientation(problem, trace);
 }
 
 

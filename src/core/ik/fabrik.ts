@@ -113,7 +113,8 @@ import { JointKind, type Skeleton } from '../chain/skeleton';
 import { multiplyRigid } from '../math/transform';
 import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '../math/quaternion';
 import { maxOrientationError, recordDistance } from './goals';
-import type { IkProblem, Solver, StepTrace } from './types';
+import { leaveSaddle, saddleWorkspace, SADDLE_PROGRESS, type SaddleScratch } from './jacobianCommon';
+import { DEFAULT_OPTIONS, type IkProblem, type Solver, type SolverOptions, type StepTrace } from './types';
 
 /** Step 5 (see the top): an iteration that removed less than this share of the error gets the effectors' sweep. */
 const GAP = 0.1;
@@ -175,6 +176,8 @@ export interface FabrikWorkspace {
   startFrames: Float64Array[];
   plainFrames: Float64Array[];
   trace: StepTrace;
+  /** for an iteration that made no progress: the way out of a saddle (jacobianCommon.ts leaveSaddle) */
+  saddle: SaddleScratch;
   /** the goals' effectors the lists were built for (rebuilt when they change) */
   builtGoals: Int32Array;
 }
@@ -212,9 +215,10 @@ export function createFabrikWorkspace(problem: IkProblem): FabrikWorkspace {
     startFrames: [new Float64Array(16 * nJ), new Float64Array(16 * nJ), new Float64Array(16 * nE)],
     plainFrames: [new Float64Array(16 * nJ), new Float64Array(16 * nJ), new Float64Array(16 * nE)],
     trace: {
-      solver: 'fabrik', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0,
+      solver: 'fabrik', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, saddle: false,
       fabrik: { forward: new Float64Array(3 * nPoints), backward: new Float64Array(3 * nPoints) },
     },
+    saddle: { ws: null, skeleton: null },
     builtGoals: new Int32Array(0),
   };
   buildTree(problem, ws);
@@ -251,7 +255,7 @@ function ensureTree(problem: IkProblem, ws: FabrikWorkspace): void {
 }
 
 /** One FABRIK iteration (see the top of the file): forward pass, base put back, backward pass. */
-export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace): StepTrace {
+export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, options: SolverOptions = DEFAULT_OPTIONS): StepTrace {
   const sk = problem.skeleton, ws = workspace;
   ensureTree(problem, ws);
   if (sk.clampToLimits()) sk.forward();
@@ -290,6 +294,13 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace): Step
     }
   }
   extendStep(problem, ws);
+  // 6. still no progress: perhaps a saddle, such as the straight chain with its target on its own
+  // line, which both passes leave collinear (jacobianCommon.ts leaveSaddle)
+  trace.saddle = false;
+  if (trace.errorAfter > 0 && !(trace.errorAfter < (1 - SADDLE_PROGRESS) * trace.errorBefore)) {
+    trace.saddle = leaveSaddle(problem, saddleWorkspace(problem, ws.saddle, 'fabrik'), options);
+    recordDistance(problem, trace, true);
+  }
   recordPositions(sk, trace.fabrik!.backward);
   trace.orientationErrorAfter = maxOrientationError(problem);
   return trace;
@@ -1017,5 +1028,5 @@ export const fabrikSolver: Solver = {
   name: 'fabrik',
   options: [],
   createWorkspace: (problem) => createFabrikWorkspace(problem),
-  step: (problem, workspace) => fabrikStep(problem, workspace as FabrikWorkspace),
+  step: (problem, workspace, options) => fabrikStep(problem, workspace as FabrikWorkspace, options),
 };

@@ -588,8 +588,54 @@ export function finishJacobianStep(
   return completeTrace(ws);
 }
 
+/** Scratch for leaveSaddle, kept by the CCD and FABRIK workspaces: a Jacobian workspace and the skeleton it was built for. */
+export interface SaddleScratch { ws: JacobianWorkspace | null; skeleton: Skeleton | null }
+
+/**
+ * The Jacobian workspace of `scratch` for `problem`: the one there if it was built for this skeleton
+ * and goals of the same effectors and kinds, else a new one (built on the first stall, then reused).
+ */
+export function saddleWorkspace(problem: IkProblem, scratch: SaddleScratch, solver: SolverName): JacobianWorkspace {
+  const ws = scratch.ws;
+  let same = ws !== null && scratch.skeleton === problem.skeleton && ws.goalRows.length === problem.goals.length;
+  for (let g = 0; same && g < problem.goals.length; g++) {
+    const goal = problem.goals[g];
+    same = ws!.goalEffector[g][0] === goal.effector && ws!.goalRows[g] === (goal.rotation ? 6 : 3);
+  }
+  if (same) return ws!;
+  scratch.skeleton = problem.skeleton;
+  return (scratch.ws = createJacobianWorkspace(problem, solver, { svd: false, scalar: 'none' }));
+}
+
 /** A step that lowers the merit by less than this fraction counts as no progress (see escapeSaddle). */
 export const SADDLE_PROGRESS = 1e-6;
+
+/**
+ * The way out of a saddle for the methods without a Jacobian (CCD, FABRIK), for when one of their
+ * iterations made (almost) no progress: the straight chain with its target on its own line is a
+ * point where every CCD update and both FABRIK passes leave the chain as it is, collinear (each
+ * joint sees the effector and the target on one line through it, and no turn of one joint alone
+ * brings them closer). From the skeleton's current pose, as escapeSaddle does for the Jacobian
+ * methods: a turn along a direction of negative curvature of ½|e|², if one lowers the error. For
+ * one position goal without spherical joints on its path (the case of ./newtonStretch.ts), and no
+ * obstacles; elsewhere these methods are left as they are. `ws` is a Jacobian workspace for the problem (createJacobianWorkspace), used as scratch. Returns
+ * whether the chain was turned (forward() has run either way).
+ */
+export function leaveSaddle(problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions): boolean {
+  // one position goal, no spherical joint on its path, no obstacles (the turn does not look at them)
+  if (ws.newton === null || problem.obstacles.length > 0) return false;
+  beginJacobianStep(problem, ws, null);
+  const floor = ROUNDING_FLOOR * ws.reach;
+  if (ws.meritBefore <= 0.5 * floor * floor) return false;
+  const sk = problem.skeleton;
+  ws.qBefore.set(sk.q);
+  ws.dq.fill(0);
+  if (!saddleDirection(problem, ws, options)) return false;
+  saddleTurn[1] = ws.meritBefore;
+  if (turnOutOfSaddle(problem, ws)) return true;
+  sk.forward(); // (the frames of the last try)
+  return false;
+}
 
 /**
  * Where the gradient Jᵀe (nearly) vanishes but the chain is not at a minimum, every first-order
@@ -613,12 +659,26 @@ export const SADDLE_PROGRESS = 1e-6;
  */
 function escapeSaddle(problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions, taken: boolean): boolean {
   const sk = problem.skeleton;
-  const { dq } = ws;
   const kept = ws.colScratch; // the ordinary step's result, to restore
   kept.set(sk.q);
   const keptMerit = taken ? ws.meritAfter : ws.meritBefore;
   sk.q.set(ws.qBefore);
   sk.forward();
+  saddleTurn[1] = keptMerit;
+  if (saddleDirection(problem, ws, options) && turnOutOfSaddle(problem, ws)) return true;
+  // not taken: back to the ordinary step's result
+  sk.q.set(kept);
+  sk.forward();
+  merit(problem, ws);
+  return false;
+}
+
+/**
+ * escapeSaddle's direction at the current frames (those of ws.qBefore), into ws.escape, with the
+ * first turn (±options.maxStep) into saddleTurn[0]. Returns false where none curves down.
+ */
+function saddleDirection(problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions): boolean {
+  const sk = problem.skeleton;
   // the most negative S_vv over the goals' position rows
   const L = sk.linkFrame, E = sk.effectorFrame, axis = sk.axis;
   let best = -1;
@@ -684,31 +744,42 @@ function escapeSaddle(problem: IkProblem, ws: JacobianWorkspace, options: Solver
     }
     if (slope < 0) turn = -turn;
   }
-  if (found) {
-    S.set(dq); // the ordinary step, in case the escape is not taken
-    // by options.maxStep along dir, halved up to BACKTRACKS times; then the other way
-    for (let side = 0; side < 2; side++, turn = -turn) {
-      let t = turn;
-      for (let k = 0; k <= BACKTRACKS; k++, t *= 0.5) {
-        for (let v = 0; v < n; v++) dq[v] = t * dir[v];
-        applyStepWithinLimits(sk, dq, ws.wraps);
-        sk.forward();
-        merit(problem, ws);
-        if (ws.meritAfter < keptMerit) {
-          ws.trace.jacobian.stepScale = 1;
-          ws.trace.jacobian.saddle = true;
-          if (ws.newton !== null) ws.newton.taken = false; // Δθ is this turn, not a Newton step
-          return true;
-        }
-        sk.q.set(ws.qBefore);
+  saddleTurn[0] = turn;
+  return found;
+}
+
+/** turnOutOfSaddle's first turn (radians) and the merit to beat (a typed array: V8 boxes doubles passed between functions). */
+const saddleTurn = new Float64Array(2);
+
+/**
+ * From ws.qBefore, turns by saddleTurn[0] along ws.escape, halved up to BACKTRACKS times until the
+ * merit falls below saddleTurn[1], then the other way. Returns whether it was taken (skeleton, ws.dq and
+ * the trace's errors and step scale set); otherwise q is ws.qBefore again and ws.dq as it was, the
+ * frames those of the last try.
+ */
+function turnOutOfSaddle(problem: IkProblem, ws: JacobianWorkspace): boolean {
+  const sk = problem.skeleton;
+  const { dq, n } = ws;
+  const dir = ws.escape, S = ws.curvature;
+  S.set(dq); // the ordinary step, in case the escape is not taken
+  let turn = saddleTurn[0];
+  for (let side = 0; side < 2; side++, turn = -turn) {
+    let t = turn;
+    for (let k = 0; k <= BACKTRACKS; k++, t *= 0.5) {
+      for (let v = 0; v < n; v++) dq[v] = t * dir[v];
+      applyStepWithinLimits(sk, dq, ws.wraps);
+      sk.forward();
+      merit(problem, ws);
+      if (ws.meritAfter < saddleTurn[1]) {
+        ws.trace.jacobian.stepScale = 1;
+        ws.trace.jacobian.saddle = true;
+        if (ws.newton !== null) ws.newton.taken = false; // Δθ is this turn, not a Newton step
+        return true;
       }
+      sk.q.set(ws.qBefore);
     }
-    dq.set(S);
   }
-  // not taken: back to the ordinary step's result
-  sk.q.set(kept);
-  sk.forward();
-  merit(problem, ws);
+  dq.set(S);
   return false;
 }
 

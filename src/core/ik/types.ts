@@ -149,6 +149,8 @@ export interface StepTrace {
     /** Δθ is a turn along a direction of negative curvature where the method's own step made no progress (a saddle, such as the straight start; jacobianCommon.ts escapeSaddle) */
     saddle?: boolean;
   };
+  /** CCD, FABRIK: the iteration made no progress and ended with a turn out of a saddle (jacobianCommon.ts leaveSaddle) */
+  saddle?: boolean;
   /** FABRIK: joint positions (3 per point) after the forward and the backward pass */
   fabrik?: { forward: Float64Array; backward: Float64Array };
   /** analytic two-link: both solutions, the elbow used, reachability (the workspace's record, rewritten every step) */
