@@ -317,7 +317,9 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
 function finishSweep(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions, end: number): void {
   const trace = ws.trace;
   trace.saddle = false;
-  if (end === ws.updateCount && trace.errorAfter > 0 && !(trace.errorAfter < (1 - SADDLE_PROGRESS) * trace.errorBefore)) {
+  // (only short of the tolerance, where solve() would go on: a converged sweep also makes no progress)
+  if (end === ws.updateCount && problem.goals.length === 1 && !problem.goals[0].rotation && trace.errorAfter > options.tolerance
+    && !(trace.errorAfter < (1 - SADDLE_PROGRESS) * trace.errorBefore)) {
     trace.saddle = leaveSaddle(problem, saddleWorkspace(problem, ws.saddle, 'ccd'), options);
     recordDistance(problem, trace, true);
   }

@@ -297,7 +297,9 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, optio
   // 6. still no progress: perhaps a saddle, such as the straight chain with its target on its own
   // line, which both passes leave collinear (jacobianCommon.ts leaveSaddle)
   trace.saddle = false;
-  if (trace.errorAfter > 0 && !(trace.errorAfter < (1 - SADDLE_PROGRESS) * trace.errorBefore)) {
+  // (only short of the tolerance, where solve() would go on: a converged pass also makes no progress)
+  if (problem.goals.length === 1 && !problem.goals[0].rotation && trace.errorAfter > options.tolerance
+    && !(trace.errorAfter < (1 - SADDLE_PROGRESS) * trace.errorBefore)) {
     trace.saddle = leaveSaddle(problem, saddleWorkspace(problem, ws.saddle, 'fabrik'), options);
     recordDistance(problem, trace, true);
   }
