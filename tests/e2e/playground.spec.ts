@@ -413,18 +413,23 @@ test.describe('playground', () => {
     await expect(plot).toContainText('tolerance');
   });
 
-  test('the update formula says when a Jacobian method takes a Newton step (target out of reach)', async ({ page }) => {
+  test('the update formula says when a Jacobian method takes a Newton step (target out of reach) or turns out of a saddle', async ({ page }) => {
     const panel = page.locator('#panel-formula');
-    for (const [t, newton] of [['4,3,0', true], ['0.8,0.9,0', false]] as const) {
-      await open(page, `chain=planar10&solver=jacobian-transpose&mode=step&t=${t}`);
+    // (2.9, 0, 0) lies on the straight chain's line, between its last joint and its tip: Jᵀe = 0
+    for (const [t, kind] of [['4,3,0', 'newton'], ['0.8,0.9,0', 'own'], ['2.9,0,0', 'saddle']] as const) {
+      await open(page, `chain=planar10&solver=jacobian-transpose&mode=step&q=0,0,0,0,0,0,0,0,0,0&t=${t}`);
       await page.getByRole('button', { name: 'Step', exact: true }).click();
       await expect.poll(async () => (await state(page)).iteration).toBe(1);
-      if (newton) {
+      if (kind === 'newton') {
         await expect(panel).toContainText('out of reach');
         await expect(panel).toContainText(/μ = \d/);
+      } else if (kind === 'saddle') {
+        await expect(panel).toContainText('saddle');
+        await expect(panel).toContainText('curves down');
       } else {
         await expect(panel).toContainText('α = ⟨e, JJᵀe⟩');
         await expect(panel).not.toContainText('out of reach');
+        await expect(panel).not.toContainText('saddle');
       }
     }
   });
