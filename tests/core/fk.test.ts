@@ -7,6 +7,7 @@ import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { Euler, Matrix4, Object3D, Quaternion, Vector3 } from 'three';
 import { Skeleton } from '../../src/core/chain/skeleton';
+import { multiplyRigid } from '../../src/core/math/transform';
 import type { ChainDescription } from '../../src/core/chain/types';
 import { arbChain, arbQ, loadChain } from '../helpers/chains';
 
@@ -201,5 +202,47 @@ describe('Skeleton', () => {
       expect(sk.q[v]).toBeLessThanOrEqual(sk.upper[v]);
     }
     expect(sk.q[0]).toBe(0);
+  });
+});
+
+describe("forward(): its special cases (origins without rotation, hinges about a local axis) give the general product's frames bit for bit", () => {
+  /** The general rule alone: jointFrame = linkFrame_parent · Origin, linkFrame = jointFrame · M(q), full rigid products. */
+  function generalFrames(sk: Skeleton): Float64Array[] {
+    const J = new Float64Array(16 * sk.jointCount), L = new Float64Array(16 * sk.jointCount), E = new Float64Array(16 * sk.effectorCount);
+    const m = new Float64Array(16);
+    for (const i of sk.order) {
+      const o = 16 * i, p = sk.parent[i];
+      if (p < 0) J.set(sk.origin.subarray(o, o + 16), o);
+      else multiplyRigid(J, o, L, 16 * p, sk.origin, o);
+      sk.motion(i, sk.q, m);
+      multiplyRigid(L, o, J, o, m, 0);
+    }
+    for (let k = 0; k < sk.effectorCount; k++) multiplyRigid(E, 16 * k, L, 16 * sk.effectorParent[k], sk.effectorOrigin, 16 * k);
+    return [J, L, E];
+  }
+  function differences(sk: Skeleton): number {
+    const [J, L, E] = generalFrames(sk);
+    let differ = 0;
+    for (const [a, b] of [[sk.jointFrame, J], [sk.linkFrame, L], [sk.effectorFrame, E]]) for (let e = 0; e < a.length; e++) if (!(a[e] === b[e])) differ++;
+    return differ;
+  }
+  it('on the shipped chains, at random poses', () => {
+    for (const name of ['snake100', 'humanoid', 'joint-gallery', 'spatial7', 'planar4', 'puma560', 'panda', 'ur5']) {
+      const sk = new Skeleton(loadChain(name));
+      fc.assert(fc.property(arbQ(sk.dof, 3), (q) => {
+        sk.setQ(q);
+        expect(differences(sk), name).toBe(0);
+      }), { numRuns: 20, seed: 11 });
+    }
+  });
+  it('on random chains whose joints turn about their local x, y or z and whose origins have no rotation (and others)', () => {
+    const axes: [number, number, number][] = [[1, 0, 0], [0, 1, 0], [0, 0, 1], [0, 0.6, 0.8]];
+    fc.assert(fc.property(arbChain({ maxJoints: 10 }), fc.array(fc.integer({ min: 0, max: 3 }), { minLength: 10, maxLength: 10 }), fc.array(fc.boolean(), { minLength: 10, maxLength: 10 }), (chain, pick, plain) => {
+      const c: ChainDescription = { ...chain, joints: chain.joints.map((j, i) => ({ ...j, axis: axes[pick[i]], origin: plain[i] ? { xyz: j.origin.xyz, rpy: [0, 0, 0] } : j.origin })) };
+      const sk = new Skeleton(c);
+      for (let v = 0; v < sk.dof; v++) sk.q[v] = Math.sin(7 * v + 1) * 2.5;
+      sk.forward();
+      expect(differences(sk)).toBe(0);
+    }), { numRuns: 200, seed: 12 });
   });
 });

@@ -454,23 +454,17 @@ describe('options and sub-steps', () => {
     expect(sk2.q[0]).toBe(-Math.PI / 4);
   });
 
-  it("a sweep costs one forward kinematics (it is O(n): the sweep keeps the effector up to date itself), whose frames are Skeleton.forward()'s bit for bit", () => {
+  it('a sweep costs one forward kinematics (it is O(n): the sweep keeps the effector up to date itself)', () => {
     for (const name of ['snake100', 'humanoid', 'joint-gallery', 'spatial7', 'planar4', 'puma560']) {
-      const sk = new Skeleton(loadChain(name)), reference = new Skeleton(loadChain(name));
+      const sk = new Skeleton(loadChain(name));
       const goals = sk.effectorNames.map((_, k) => ({ effector: k, position: [0.3, 0.2 + 0.1 * k, 0.4] }));
       const problem = fromZero(sk, goals);
       const ws = ccdSolver.createWorkspace(problem, withDefaults());
       const forward = vi.spyOn(sk, 'forward');
-      for (let k = 0; k < 5; k++) {
-        ccdSolver.step(problem, ws, withDefaults());
-        reference.setQ(sk.q);
-        const pairs = [[sk.jointFrame, reference.jointFrame], [sk.linkFrame, reference.linkFrame], [sk.effectorFrame, reference.effectorFrame]];
-        let differ = 0;
-        for (const [a, b] of pairs) for (let e = 0; e < a.length; e++) if (!(a[e] === b[e])) differ++;
-        expect(differ, `${name}, sweep ${k + 1}`).toBe(0);
-      }
-      // ccdFrames.ts's forward kinematics, not Skeleton.forward()
-      expect(forward).toHaveBeenCalledTimes(0);
+      let saddles = 0;
+      for (let k = 0; k < 5; k++) if (ccdSolver.step(problem, ws, withDefaults()).saddle) saddles++;
+      expect(saddles, name).toBe(0);
+      expect(forward, name).toHaveBeenCalledTimes(5);
       forward.mockRestore();
     }
   });

@@ -22,6 +22,9 @@ import { quatFromRotationVector, quatMultiply, quatNormalize, rotationVectorFrom
 export const JointKind = { Revolute: 0, Prismatic: 1, Cylindrical: 2, Planar: 3, Screw: 4, Spherical: 5, Fixed: 6 } as const;
 export type JointKind = (typeof JointKind)[keyof typeof JointKind];
 
+/** Skeleton.forward()'s special case of a revolute joint about its local +x, +y or +z. */
+const HINGE_X = 1, HINGE_Y = 2, HINGE_Z = 3;
+
 const KIND: Record<JointType, JointKind> = {
   revolute: JointKind.Revolute,
   prismatic: JointKind.Prismatic,
@@ -86,6 +89,10 @@ export class Skeleton {
   readonly moves: Uint8Array;
 
   private readonly scratch = new Float64Array(16);
+  /** per joint, how forward() computes its frames (see there): HINGE_X/Y/Z for a revolute joint about its local +x, +y, +z, else 0 */
+  private readonly hinge: Uint8Array;
+  /** per joint: 1 if its origin has no rotation (the identity 3×3, exactly) */
+  private readonly plainOrigin: Uint8Array;
   private readonly quatA = new Float64Array(8);
 
   constructor(chain: ChainDescription) {
@@ -156,6 +163,16 @@ export class Skeleton {
       for (let i = this.effectorParent[k]; i >= 0; i = this.parent[i]) this.moves[k * nJ + i] = 1;
     }
 
+    this.hinge = new Uint8Array(nJ);
+    this.plainOrigin = new Uint8Array(nJ);
+    for (let i = 0; i < nJ; i++) {
+      const x = this.axis[3 * i], y = this.axis[3 * i + 1], z = this.axis[3 * i + 2];
+      if (this.kind[i] === JointKind.Revolute) this.hinge[i] = x === 1 && y === 0 && z === 0 ? HINGE_X : x === 0 && y === 1 && z === 0 ? HINGE_Y : x === 0 && y === 0 && z === 1 ? HINGE_Z : 0;
+      const O = this.origin, o = 16 * i;
+      this.plainOrigin[i] = O[o] === 1 && O[o + 1] === 0 && O[o + 2] === 0 && O[o + 4] === 0 && O[o + 5] === 1 && O[o + 6] === 0
+        && O[o + 8] === 0 && O[o + 9] === 0 && O[o + 10] === 1 ? 1 : 0;
+    }
+
     this.q = new Float64Array(dof);
     this.jointFrame = new Float64Array(16 * nJ);
     this.linkFrame = new Float64Array(16 * nJ);
@@ -175,20 +192,62 @@ export class Skeleton {
 
   /**
    * Forward kinematics: fills jointFrame, linkFrame and effectorFrame from q. Allocates nothing.
+   *
+   * For each joint i, parents first (lecture: "Forward Kinematics: General problem"),
+   *   jointFrame_i = linkFrame_parent · Origin_i,   linkFrame_i = jointFrame_i · M_i(q),
+   * with M_i from `motion` (Rodrigues' formula, transform.ts setAxisMotion) and both products full
+   * rigid products (multiplyRigid). Two special cases, common in chains (the snakes, the planar
+   * chains, spatial7; Panda's hinges), are written out, with the same result bit for bit as the full
+   * products (tests/core/fk.test.ts) at about half the cost:
+   * - Origin_i without rotation (rpy 0): the first product only moves the translation, the rotation
+   *   is the parent's;
+   * - a revolute joint about its local +x, +y or +z: M_i turns two columns of jointFrame_i into each
+   *   other (cos, sin) and scales the third by setAxisMotion's diagonal term c + (1 − c) (1 up to
+   *   rounding, kept so that the result is the same bit for bit); no translation.
+   * The products' terms that are exact zeros are left out (adding +0 changes no sum but −0 + 0, so a
+   * zero's sign may differ: −0 and +0 compare equal).
    */
   forward(): void {
-    const { q, origin, jointFrame, linkFrame, scratch: m } = this;
-    for (let t = 0; t < this.order.length; t++) {
-      const i = this.order[t];
-      const o = 16 * i;
-      const p = this.parent[i];
-      if (p < 0) for (let e = 0; e < 16; e++) jointFrame[o + e] = origin[o + e];
-      else multiplyRigid(jointFrame, o, linkFrame, 16 * p, origin, o);
-      this.motion(i, q, m);
-      multiplyRigid(linkFrame, o, jointFrame, o, m, 0);
+    const { q, origin: O, jointFrame: J, linkFrame: L, order, parent, qOffset, hinge, plainOrigin } = this;
+    for (let t = 0; t < order.length; t++) {
+      const i = order[t], o = 16 * i, p = parent[i];
+      if (p < 0) for (let e = 0; e < 16; e++) J[o + e] = O[o + e];
+      else if (plainOrigin[i] === 1) {
+        // jointFrame = parent's link frame, translated by its rotation times the origin's offset
+        const b = 16 * p, tx = O[o + 12], ty = O[o + 13], tz = O[o + 14];
+        const r00 = L[b], r10 = L[b + 1], r20 = L[b + 2], r01 = L[b + 4], r11 = L[b + 5], r21 = L[b + 6], r02 = L[b + 8], r12 = L[b + 9], r22 = L[b + 10];
+        J[o] = r00; J[o + 1] = r10; J[o + 2] = r20; J[o + 3] = 0;
+        J[o + 4] = r01; J[o + 5] = r11; J[o + 6] = r21; J[o + 7] = 0;
+        J[o + 8] = r02; J[o + 9] = r12; J[o + 10] = r22; J[o + 11] = 0;
+        J[o + 12] = r00 * tx + r01 * ty + r02 * tz + L[b + 12];
+        J[o + 13] = r10 * tx + r11 * ty + r12 * tz + L[b + 13];
+        J[o + 14] = r20 * tx + r21 * ty + r22 * tz + L[b + 14];
+        J[o + 15] = 1;
+      } else multiplyRigid(J, o, L, 16 * p, O, o);
+      const m = hinge[i];
+      if (m === 0) { this.motion(i, q, this.scratch); multiplyRigid(L, o, J, o, this.scratch, 0); continue; }
+      // a hinge about local axis k: the other two columns (u, w), in the right-handed order (z: x, y;
+      // x: y, z; y: z, x), become u c + w s and w c − u s; column k is scaled by c + (1 − c)
+      const angle = q[qOffset[i]], c = Math.cos(angle), s = Math.sin(angle), diagonal = c + (1 - c);
+      const x0 = J[o], x1 = J[o + 1], x2 = J[o + 2], y0 = J[o + 4], y1 = J[o + 5], y2 = J[o + 6], z0 = J[o + 8], z1 = J[o + 9], z2 = J[o + 10];
+      if (m === HINGE_Z) {
+        L[o] = x0 * c + y0 * s; L[o + 1] = x1 * c + y1 * s; L[o + 2] = x2 * c + y2 * s;
+        L[o + 4] = x0 * -s + y0 * c; L[o + 5] = x1 * -s + y1 * c; L[o + 6] = x2 * -s + y2 * c;
+        L[o + 8] = z0 * diagonal; L[o + 9] = z1 * diagonal; L[o + 10] = z2 * diagonal;
+      } else if (m === HINGE_Y) {
+        L[o + 8] = z0 * c + x0 * s; L[o + 9] = z1 * c + x1 * s; L[o + 10] = z2 * c + x2 * s;
+        L[o] = z0 * -s + x0 * c; L[o + 1] = z1 * -s + x1 * c; L[o + 2] = z2 * -s + x2 * c;
+        L[o + 4] = y0 * diagonal; L[o + 5] = y1 * diagonal; L[o + 6] = y2 * diagonal;
+      } else {
+        L[o + 4] = y0 * c + z0 * s; L[o + 5] = y1 * c + z1 * s; L[o + 6] = y2 * c + z2 * s;
+        L[o + 8] = y0 * -s + z0 * c; L[o + 9] = y1 * -s + z1 * c; L[o + 10] = y2 * -s + z2 * c;
+        L[o] = x0 * diagonal; L[o + 1] = x1 * diagonal; L[o + 2] = x2 * diagonal;
+      }
+      L[o + 3] = 0; L[o + 7] = 0; L[o + 11] = 0;
+      L[o + 12] = J[o + 12]; L[o + 13] = J[o + 13]; L[o + 14] = J[o + 14]; L[o + 15] = 1;
     }
     for (let k = 0; k < this.effectorCount; k++) {
-      multiplyRigid(this.effectorFrame, 16 * k, linkFrame, 16 * this.effectorParent[k], this.effectorOrigin, 16 * k);
+      multiplyRigid(this.effectorFrame, 16 * k, L, 16 * this.effectorParent[k], this.effectorOrigin, 16 * k);
     }
   }
 

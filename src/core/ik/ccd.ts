@@ -58,15 +58,13 @@
  * which this sweep has not moved yet, so the frames from the last `forward()` are still right for it;
  * only the effector positions (and, for orientation goals, axes) change, and they are kept up to date
  * by rotating them about each pivot. (Root to tip, the frames are carried by one rigid transform.)
- * Forward kinematics runs once, at the end of the sweep (ccdFrames.ts: Skeleton.forward()'s frames bit
- * for bit, cheaper for hinges about a local coordinate axis). With obstacles, every point below the joint is
+ * Forward kinematics runs once, at the end of the sweep. With obstacles, every point below the joint is
  * moved too, so a sweep costs O(n²) then. A step allocates nothing once warm.
  */
 import { JointKind, type Skeleton } from '../chain/skeleton';
 import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '../math/quaternion';
 import { recordDistance } from './goals';
 import { leaveSaddle, saddleWorkspace, SADDLE_PROGRESS, type SaddleScratch } from './jacobianCommon';
-import { ccdForward, createCcdFrames, type CcdFrames } from './ccdFrames';
 import type { CcdSubstep, IkProblem, Obstacle, Solver, SolverOptions, StepTrace } from './types';
 
 /** How one joint update moves: a turn about an axis, a slide along one, a screw, or a ball joint. */
@@ -138,8 +136,6 @@ export interface CcdWorkspace {
    * frames of the last forward() to where the joint now is
    */
   carried: Float64Array;
-  /** how forward kinematics after a sweep computes each joint's frames (ccdFrames.ts) */
-  frames: CcdFrames;
   /** for a sweep that made no progress: the way out of a saddle (jacobianCommon.ts leaveSaddle) */
   saddle: SaddleScratch;
 }
@@ -182,7 +178,6 @@ export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
     hasBall: false,
     reverse: false,
     carried: new Float64Array(12),
-    frames: createCcdFrames(sk),
   };
   buildUpdates(problem, ws);
   return ws;
@@ -266,7 +261,7 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
   const ws = workspace, sk = problem.skeleton;
   ensureUpdates(problem, ws);
   // limits hold before the sweep (q may have been set by hand); forward() only if something moved
-  if (sk.clampToLimits()) ccdForward(sk, ws.frames);
+  if (sk.clampToLimits()) sk.forward();
   const end = Math.max(0, Math.min(count, ws.updateCount));
   const start = Math.max(0, Math.min(from, end));
   const trace = ws.trace;
@@ -280,7 +275,7 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
     ws.plain = true;
     resetCarried(ws);
     for (let k = start; k < end; k++) updateJoint(problem, ws, options, ws.updateCount - 1 - k);
-    ccdForward(sk, ws.frames);
+    sk.forward();
     recordDistance(problem, trace, true);
     finishSweep(problem, ws, options, end);
     trace.substeps = start === 0 && end === ws.updateCount ? ws.substepsReversed : ws.substepsReversed.slice(start, end);
@@ -301,7 +296,7 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
     if (!done) { sk.q.set(ws.qStart); loadGoals(problem, ws); }
   }
   if (!done) for (let u = start; u < end; u++) updateJoint(problem, ws, options, u);
-  ccdForward(sk, ws.frames);
+  sk.forward();
   recordDistance(problem, trace, true);
   finishSweep(problem, ws, options, end);
   trace.substeps = start === 0 && end === ws.updateCount ? ws.substeps : ws.substeps.slice(start, end);
