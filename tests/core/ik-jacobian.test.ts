@@ -21,7 +21,7 @@ import { pseudoInverseSolver } from '../../src/core/ik/pseudoInverse';
 import { dlsSolver } from '../../src/core/ik/dls';
 import { sdlsSolver } from '../../src/core/ik/sdls';
 import { deepestPenetration, linkSegments, symmetricEigenvalues, type JacobianWorkspace } from '../../src/core/ik/jacobianCommon';
-import { arbChain, arbQ, loadChain } from '../helpers/chains';
+import { arbChain, arbQ, loadChain, serialChain, snakeAxis } from '../helpers/chains';
 
 const SOLVERS: readonly Solver[] = [jacobianTransposeSolver, pseudoInverseSolver, dlsSolver, sdlsSolver];
 
@@ -160,18 +160,6 @@ describe('unreachable targets: the chain ends stretched straight toward the targ
 });
 
 describe('unreachable targets on generated chains (not the shared targets)', () => {
-  /**
-   * A planar chain of n hinges about z with random link lengths along x; its closest reachable
-   * distance to a target in its plane is exactly |t| − R, R the sum of the lengths.
-   */
-  function planarChain(lengths: number[]): Skeleton {
-    const n = lengths.length;
-    return new Skeleton({
-      format: 'kinematics-chain/1', name: 'generated',
-      joints: lengths.map((_, i) => ({ name: `j${i}`, parent: i ? `j${i - 1}` : null, type: 'revolute' as const, origin: { xyz: [i ? lengths[i - 1] : 0, 0, 0] as [number, number, number], rpy: [0, 0, 0] as [number, number, number] }, axis: [0, 0, 1] as [number, number, number] })),
-      effectors: [{ name: 'tip', parent: `j${n - 1}`, origin: { xyz: [lengths[n - 1], 0, 0], rpy: [0, 0, 0] } }],
-    });
-  }
   const arbCase = fc.record({
     lengths: fc.array(fc.double({ min: 0.05, max: 1, noNaN: true }), { minLength: 2, maxLength: 12 }),
     direction: fc.double({ min: -Math.PI, max: Math.PI, noNaN: true }),
@@ -186,7 +174,8 @@ describe('unreachable targets on generated chains (not the shared targets)', () 
       const gaps: number[] = [];
       let newtonSteps = 0;
       fc.assert(fc.property(arbCase, ({ lengths, direction, beyond }) => {
-        const sk = planarChain(lengths);
+        // planar: the closest reachable distance to a target in its plane is exactly |t| − R, R the sum of the lengths
+        const sk = new Skeleton(serialChain(lengths));
         const R = lengths.reduce((a, b) => a + b, 0);
         const d = beyond * R;
         sk.q.fill(0);
@@ -208,15 +197,6 @@ describe('unreachable targets on generated chains (not the shared targets)', () 
 });
 
 describe('unreachable targets on generated 100-joint snakes', () => {
-  /** n hinges about z, y, z, y, … with random link lengths along x (the benchmark's snakes have equal ones). */
-  function snake(lengths: number[]): Skeleton {
-    const n = lengths.length;
-    return new Skeleton({
-      format: 'kinematics-chain/1', name: 'generated',
-      joints: lengths.map((_, i) => ({ name: `j${i}`, parent: i ? `j${i - 1}` : null, type: 'revolute' as const, origin: { xyz: [i ? lengths[i - 1] : 0, 0, 0] as [number, number, number], rpy: [0, 0, 0] as [number, number, number] }, axis: (i % 2 ? [0, 1, 0] : [0, 0, 1]) as [number, number, number] })),
-      effectors: [{ name: 'tip', parent: `j${n - 1}`, origin: { xyz: [lengths[n - 1], 0, 0], rpy: [0, 0, 0] } }],
-    });
-  }
   const arbCase = fc.record({
     lengths: fc.array(fc.double({ min: 0.02, max: 0.08, noNaN: true }), { minLength: 100, maxLength: 100 }),
     z: fc.double({ min: -1, max: 1, noNaN: true }),
@@ -231,7 +211,7 @@ describe('unreachable targets on generated 100-joint snakes', () => {
       // start, the hard case, below).
       const gaps: number[] = [];
       fc.assert(fc.property(arbCase, ({ lengths, z, azimuth, beyond }) => {
-        const sk = snake(lengths);
+        const sk = new Skeleton(serialChain(lengths, snakeAxis)); // (the benchmark's snakes have equal lengths)
         const R = lengths.reduce((a, b) => a + b, 0);
         const s = Math.sqrt(1 - z * z), d = beyond * R;
         const t = [d * s * Math.cos(azimuth), d * s * Math.sin(azimuth), d * z];
@@ -255,7 +235,6 @@ describe('unreachable targets behind generated 100-joint snakes', () => {
   // (and took the method's own Gauss–Newton step there instead), some of them ended in a hairpin
   // (two neighbouring joints at ±π, 2× a link short): measured on these 100 with the old code, the
   // transpose missed 2, the pseudo-inverse 5, SDLS 2, DLS none (it missed 2 of the benchmark's 100).
-  const snakeAxes = (i: number) => (i % 2 ? [0, 1, 0] : [0, 0, 1]) as [number, number, number];
   const arbCase = fc.record({
     lengths: fc.array(fc.double({ min: 0.03, max: 0.07, noNaN: true }), { minLength: 100, maxLength: 100 }),
     elevation: fc.double({ min: -1.2, max: 1.2, noNaN: true }),
@@ -266,11 +245,7 @@ describe('unreachable targets behind generated 100-joint snakes', () => {
       const gaps: number[] = [];
       let longestNewton = 0;
       fc.assert(fc.property(arbCase, ({ lengths, elevation, azimuth }) => {
-        const sk = new Skeleton({
-          format: 'kinematics-chain/1', name: 'generated',
-          joints: lengths.map((_, i) => ({ name: `j${i}`, parent: i ? `j${i - 1}` : null, type: 'revolute' as const, origin: { xyz: [i ? lengths[i - 1] : 0, 0, 0] as [number, number, number], rpy: [0, 0, 0] as [number, number, number] }, axis: snakeAxes(i) })),
-          effectors: [{ name: 'tip', parent: 'j99', origin: { xyz: [lengths[99], 0, 0], rpy: [0, 0, 0] } }],
-        });
+        const sk = new Skeleton(serialChain(lengths, snakeAxis));
         const R = lengths.reduce((a, b) => a + b, 0), d = 1.5 * R;
         const t = [d * Math.cos(elevation) * Math.cos(azimuth), d * Math.cos(elevation) * Math.sin(azimuth), d * Math.sin(elevation)];
         sk.q.fill(0);

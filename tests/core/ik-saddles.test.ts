@@ -25,19 +25,10 @@ import { jacobianTransposeSolver } from '../../src/core/ik/jacobianTranspose';
 import { pseudoInverseSolver } from '../../src/core/ik/pseudoInverse';
 import { dlsSolver } from '../../src/core/ik/dls';
 import { sdlsSolver } from '../../src/core/ik/sdls';
-import { loadChain } from '../helpers/chains';
+import { loadChain, serialChain } from '../helpers/chains';
 
 const SOLVERS: readonly Solver[] = [ccdSolver, fabrikSolver, jacobianTransposeSolver, pseudoInverseSolver, dlsSolver, sdlsSolver];
 
-/** n hinges about z with the given link lengths along x: straight along +x at q = 0. */
-function planarChain(lengths: number[]): Skeleton {
-  const n = lengths.length;
-  return new Skeleton({
-    format: 'kinematics-chain/1', name: 'generated',
-    joints: lengths.map((_, i) => ({ name: `j${i}`, parent: i ? `j${i - 1}` : null, type: 'revolute' as const, origin: { xyz: [i ? lengths[i - 1] : 0, 0, 0] as [number, number, number], rpy: [0, 0, 0] as [number, number, number] }, axis: [0, 0, 1] as [number, number, number] })),
-    effectors: [{ name: 'tip', parent: `j${n - 1}`, origin: { xyz: [lengths[n - 1], 0, 0], rpy: [0, 0, 0] } }],
-  });
-}
 
 /** Solves from q = 0 toward t; returns the result and how many iterations the trace marks as a turn out of a saddle. */
 function fromStraight(sk: Skeleton, t: number[], solver: Solver) {
@@ -60,7 +51,7 @@ describe('saddles: the straight start with the target on its own line, within re
     it(`${solver.name} converges on generated planar chains (the target anywhere on the chain's line, root to tip)`, () => {
       let saddles = 0;
       fc.assert(fc.property(arbCase, ({ lengths, fraction }) => {
-        const sk = planarChain(lengths);
+        const sk = new Skeleton(serialChain(lengths));
         // within reach, 5 % of the reach away from its edges (near them the transpose and the
         // pseudo-inverse slow down for another reason: the pose there is singular); the inner
         // radius of the annulus is max(0, 2·longest − total)

@@ -58,3 +58,20 @@ export function arbChain(opts: ArbChainOptions = {}): fc.Arbitrary<ChainDescript
 
 /** Random joint variables for a chain with `dof` variables. */
 export const arbQ = (dof: number, range = Math.PI) => fc.array(finite(-range, range), { minLength: dof, maxLength: dof });
+
+/**
+ * A serial chain of revolute joints with the given link lengths along x, straight along +x at q = 0:
+ * joint i at x = l₀ + … + lᵢ₋₁ turning about axisOf(i) (default z: a planar chain), the effector `tip`
+ * lᵢ beyond the last joint.
+ */
+export function serialChain(lengths: number[], axisOf: (i: number) => Vec3Tuple = () => [0, 0, 1]): ChainDescription {
+  const n = lengths.length;
+  return {
+    format: 'kinematics-chain/1', name: 'generated',
+    joints: lengths.map((_, i) => ({ name: `j${i}`, parent: i ? `j${i - 1}` : null, type: 'revolute' as const, origin: { xyz: [i ? lengths[i - 1] : 0, 0, 0], rpy: [0, 0, 0] }, axis: axisOf(i) })),
+    effectors: [{ name: 'tip', parent: `j${n - 1}`, origin: { xyz: [lengths[n - 1], 0, 0], rpy: [0, 0, 0] } }],
+  };
+}
+
+/** The snakes' axes: z, y, z, y, … */
+export const snakeAxis = (i: number): Vec3Tuple => (i % 2 ? [0, 1, 0] : [0, 0, 1]);
