@@ -31,7 +31,7 @@
  * One iteration: one Jacobian, one SVD of the m×n J (../math/linalg.ts, one-sided Jacobi), one
  * forward kinematics.
  */
-import { pseudoInverseApply, svd, type SvdWorkspace } from '../math/linalg';
+import { pseudoInverseApplyIn, svd, type SvdWorkspace } from '../math/linalg';
 import {
   beginJacobianStep,
   createJacobianWorkspace,
@@ -43,10 +43,14 @@ import {
 } from './jacobianCommon';
 import type { IkProblem, Solver, SolverOptions } from './types';
 
+/** The cut-off ratio handed to pseudoInverseApplyIn. */
+const cutoff = new Float64Array(1);
+
 /** Δθ = J† e into ws.dq, with singular values below cutoff·σ_max dropped. */
 function pseudoInverseDirection(_problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions): void {
   const res = svd(ws.J, ws.m, ws.n, ws.svd as SvdWorkspace);
-  pseudoInverseApply(ws.dq, res, ws.e, options.cutoff);
+  cutoff[0] = options.cutoff; // (through a typed array: see pseudoInverseApplyIn)
+  pseudoInverseApplyIn(ws.dq, res, ws.e, cutoff);
 }
 
 export const pseudoInverseSolver: Solver = {

@@ -775,8 +775,20 @@ export function pseudoInverseApply(
   e: Float64Array,
   cutoffRatio = 0.01,
 ): Float64Array {
+  cutoffBox[0] = cutoffRatio;
+  return pseudoInverseApplyIn(out, svd, e, cutoffBox);
+}
+
+const cutoffBox = new Float64Array(1);
+
+/**
+ * pseudoInverseApply with the cut-off ratio read from ratio[0]: the solvers' form. V8 boxes a double
+ * passed to a function it does not inline (measured: 16 B a step of the pseudo-inverse on snake100
+ * once its direction was called through jacobianCommon.ts jacobianDirection).
+ */
+export function pseudoInverseApplyIn(out: Float64Array, svd: SvdWorkspace, e: Float64Array, ratio: Float64Array): Float64Array {
   const { m, n, r, U, V, sigma, coef } = svd;
-  const cutoff = cutoffRatio * (r > 0 ? sigma[0] : 0);
+  const cutoff = ratio[0] * (r > 0 ? sigma[0] : 0);
   // coef_c = (uᶜ·e) / σ_c for kept singular values, else 0. All of e is read before out is written.
   for (let c = 0; c < r; c++) {
     const s = sigma[c];
