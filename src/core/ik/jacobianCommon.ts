@@ -618,8 +618,9 @@ export const SADDLE_PROGRESS = 1e-6;
  * brings them closer). From the skeleton's current pose, as escapeSaddle does for the Jacobian
  * methods: a turn along a direction of negative curvature of ½|e|², if one lowers the error. For
  * one position goal without spherical joints on its path (the case of ./newtonStretch.ts), and no
- * obstacles; elsewhere these methods are left as they are. `ws` is a Jacobian workspace for the problem (createJacobianWorkspace), used as scratch. Returns
- * whether the chain was turned (forward() has run either way).
+ * obstacles; elsewhere these methods are left as they are. `ws` is a Jacobian workspace for the
+ * problem (saddleWorkspace), used as scratch. Returns whether the chain was turned (the frames are
+ * those of q either way).
  */
 export function leaveSaddle(problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions): boolean {
   // one position goal, no spherical joint on its path, no obstacles (the turn does not look at them)
@@ -679,7 +680,7 @@ function escapeSaddle(problem: IkProblem, ws: JacobianWorkspace, options: Solver
  */
 function saddleDirection(problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions): boolean {
   const sk = problem.skeleton;
-  // the most negative S_vv over the goals' position rows
+  // S_vv over the goals' position rows (see escapeSaddle), then H_vv and its most negative entry
   const L = sk.linkFrame, E = sk.effectorFrame, axis = sk.axis;
   let best = -1;
   let bestCurvature = 0;
