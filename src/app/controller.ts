@@ -456,7 +456,9 @@ export class Controller {
   subStep(): boolean {
     if (this.mode !== 'step') this.setMode('step');
     if (!this.isCcd || this.race) { this.message('Sub-step shows CCD one joint at a time: choose the CCD solver (without a race).', 'info'); return false; }
-    const r = this.main!.subStep();
+    const main = this.main;
+    if (!main) return false; // no chain yet (the first one still loading: the key works before it arrives)
+    const r = main.subStep();
     if (!r.ok && r.message) this.message(r.message, 'info');
     this.changed();
     return r.ok;

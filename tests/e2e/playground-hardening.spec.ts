@@ -18,6 +18,21 @@ test.describe('hardening', () => {
     await expect(page.getByTestId('status')).toHaveText('ready');
   });
 
+  test('keys pressed while the first chain is still loading do nothing, and the page then works', async ({ page }) => {
+    // (found by the fuzz: Sub-step's key before the first chain had arrived threw "reading 'subStep'")
+    let release: () => void = () => {};
+    const held = new Promise<void>((resolve) => { release = resolve; });
+    await page.route('**/chains/*.json', async (route) => { await held; await route.continue(); });
+    await page.goto('/index.html');
+    await page.waitForFunction(() => typeof window.playground !== 'undefined');
+    for (const key of ['.', 'ArrowRight', 'ArrowLeft', 'Home', 'End', 'r', '3', '.', ' ']) await page.keyboard.press(key);
+    release();
+    await page.evaluate(() => window.playground.ready);
+    expect((await state(page)).chain).toBe('planar2');
+    await page.keyboard.press('ArrowRight');
+    await expect.poll(async () => (await state(page)).iteration).toBeGreaterThan(0);
+  });
+
   test('absurd values in a link for a real chain are refused one by one', async ({ page }) => {
     const s = await open(page, 'chain=planar3&solver=dls&t=1e308,0,0&q=NaN,0,0&lambda=-1&tolerance=0&it=99999999');
     expect(s.chain).toBe('planar3');
