@@ -26,10 +26,21 @@ const PAGES = [
 
 const sleep = (ms: number) => new Promise<void>((resolve) => setTimeout(resolve, ms));
 
-/** The page answers: its main thread runs a script, then it draws a frame, within `ms` in all. */
-async function answers(page: Page, ms: number): Promise<boolean> {
-  const check = page.evaluate(() => new Promise<boolean>((resolve) => requestAnimationFrame(() => resolve(document.body !== null && document.readyState === 'complete'))));
-  return Promise.race([check.catch(() => false), sleep(ms).then(() => false)]);
+/**
+ * The page answers: its main thread runs a script, then it draws a frame, within `ms` in all. A
+ * navigation that destroys the script's context before it answers (a link clicked by the last action
+ * commits late) is not an answer either way: the document that would answer is gone; `leave` is
+ * then called and the question asked again of the page it lands on, up to 3 times.
+ */
+async function answers(page: Page, ms: number, leave: () => Promise<void> = async () => {}): Promise<boolean> {
+  for (let attempt = 0; attempt < 3; attempt++) {
+    const check = page.evaluate(() => new Promise<boolean>((resolve) => requestAnimationFrame(() => resolve(document.body !== null && document.readyState === 'complete'))));
+    const outcome = await Promise.race([check.then((ok) => (ok ? 'yes' : 'no'), (e: Error) => (/context was destroyed|navigat/i.test(e.message) ? 'navigated' : 'no')), sleep(ms).then(() => 'no' as const)]);
+    if (outcome !== 'navigated') return outcome === 'yes';
+    await page.waitForLoadState();
+    await leave();
+  }
+  return false;
 }
 
 test.describe.configure({ mode: 'parallel' });
@@ -107,9 +118,9 @@ for (const path of PAGES) {
     }
     // the page still answers: it draws a frame within 30 s, and the playground still takes a step
     // (the last action may have started a navigation: let it finish, then come back if it left)
-    await page.waitForLoadState();
-    if (!samePage(page.url(), url)) await page.goto(url);
-    expect(await answers(page, 30_000), 'the page answers within 30 s').toBe(true);
+    const back = async (): Promise<void> => { await page.waitForLoadState(); if (!samePage(page.url(), url)) await page.goto(url); };
+    await back();
+    expect(await answers(page, 30_000, back), 'the page answers within 30 s').toBe(true);
     if (hung) test.info().annotations.push({ type: 'note', description: `${hung} input action(s) were never acknowledged; the page answered after each` });
     if (path === '/index.html') {
       const s = await page.evaluate(async () => { await window.playground.ready; await window.playground.load({ mode: 'step' }); window.playground.reset(); return window.playground.step(); });
