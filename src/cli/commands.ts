@@ -21,6 +21,7 @@ import { analyticJacobian } from '../core/chain/jacobian';
 import { rotationRows } from '../core/math/transform';
 import { solveSuvat, SuvatError } from '../core/motion/suvat';
 import { SOLVERS, SOLVER_NAMES, DEFAULT_OPTIONS, makeProblem, solve, type SolverName, type SolverOptions, type GoalInput } from '../core/ik/index';
+import { MAX_TARGET_COORDINATE } from '../core/ik/goals';
 
 /** A request problem: reported as {"error"} with exit code 2. */
 export class InputError extends Error {
@@ -149,6 +150,9 @@ export function readOptions(value: unknown, solver: SolverName): Partial<SolverO
 function readGoal(value: unknown, where: string): GoalInput {
   const t = asObject(value, where);
   const position = readVector(t.position, 3, `${where}.position`);
+  position.forEach((x, k) => {
+    if (Math.abs(x) > MAX_TARGET_COORDINATE) throw new InputError(`field "${where}.position[${k}]" must be within ±${MAX_TARGET_COORDINATE} m, got ${x}`);
+  });
   let rotation: number[][] | undefined;
   if (t.rotation !== undefined) {
     if (!Array.isArray(t.rotation) || t.rotation.length !== 3) throw new InputError(`field "${where}.rotation" must be a 3×3 rotation matrix (3 rows of 3 numbers)`);

@@ -67,6 +67,8 @@ describe('kin CLI', () => {
       ['suvat', { known: { u: 0, a: 3 } }, /three|3/i],
       ['suvat', { known: { u: 0, a: 3, t: 'x' } }, /t/],
       ['nope', {}, /unknown command/],
+      // finite but absurd: its squared distance would overflow to Infinity (positionError null in JSON)
+      ['ik', { chain: 'planar3', solver: 'dls', targets: [{ position: [1e308, 0, 0] }] }, /targets\[0\]\.position\[0\].*within/],
     ];
     for (const [cmd, req, re] of cases) {
       const { output, code } = run(cmd, req);

@@ -4,11 +4,11 @@
  * Infinity, limits hold after every step, and no single iteration takes unboundedly long.
  * `npm test` runs a small sample; `npm run fuzz` (FUZZ_LONG=1) runs 10⁵ cases per solver.
  */
-import { describe, it } from "vitest";
+import { describe, expect, it } from "vitest";
 import fc from 'fast-check';
 import { Skeleton } from '../../src/core/chain/skeleton';
 import { SOLVERS, SOLVER_NAMES, makeProblem, solve, mulberry32, type SolverName } from '../../src/core/ik/index';
-import { arbChain } from '../helpers/chains';
+import { arbChain, serialChain } from '../helpers/chains';
 import type { ChainDescription } from '../../src/core/chain/types';
 
 const LONG = !!process.env.FUZZ_LONG;
@@ -73,4 +73,18 @@ describe(`solver robustness on random chains and targets (${RUNS} cases per solv
       fc.assert(fc.property(arbCase(name), (c) => { checkCase(name, c); }), { numRuns: RUNS, seed: 20261213 });
     }, LONG ? 3_600_000 : 60_000);
   }
+});
+
+describe('targets: finite but absurd coordinates are refused', () => {
+  it('makeProblem refuses a coordinate beyond ±1e9 m (its squared distance overflows from about 1e154 m) with a RangeError, and takes one at the bound', () => {
+    const sk = new Skeleton(serialChain([1, 1, 1]));
+    for (const t of [[1e308, 0, 0], [0, -1e10, 0], [0, 0, 2e9]]) expect(() => makeProblem(sk, [{ position: t }])).toThrow(/within ±1000000000 m/);
+    expect(() => makeProblem(sk, [{ position: [1e9, -1e9, 0] }])).not.toThrow();
+    // and a far target within the bound gives finite results
+    sk.q.fill(0);
+    sk.forward();
+    const result = solve(makeProblem(sk, [{ position: [1e9, 0, 0] }]), SOLVERS.dls, {});
+    expect(Number.isFinite(result.positionError)).toBe(true);
+    expect(result.status).toBe('unreachable');
+  });
 });

@@ -14,6 +14,12 @@ export interface GoalInput {
   orientationWeight?: number;
 }
 
+/**
+ * Targets farther than this from the origin (any coordinate, metres) are refused: beyond about
+ * 1e154 m a squared distance overflows to Infinity, and no chain here is a thousandth of this long.
+ */
+export const MAX_TARGET_COORDINATE = 1e9;
+
 export function makeGoal(skeleton: Skeleton, input: GoalInput): Goal {
   const eff = input.effector ?? 0;
   const effector = typeof eff === 'number' ? eff : skeleton.effectorIndex(eff);
@@ -21,6 +27,9 @@ export function makeGoal(skeleton: Skeleton, input: GoalInput): Goal {
   for (let i = 0; i < 3; i++) {
     if (typeof input.position?.[i] !== 'number' || !Number.isFinite(input.position[i])) {
       throw new RangeError(`the target position must be 3 finite numbers (x, y, z in metres); got ${JSON.stringify(Array.from(input.position ?? []))}`);
+    }
+    if (Math.abs(input.position[i]) > MAX_TARGET_COORDINATE) {
+      throw new RangeError(`the target position must be within ±${MAX_TARGET_COORDINATE} m in x, y and z; got ${JSON.stringify(Array.from(input.position))}`);
     }
   }
   let rotation: Float64Array | null = null;
