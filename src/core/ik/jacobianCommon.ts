@@ -612,10 +612,11 @@ export const SADDLE_PROGRESS = 1e-6;
 
 /**
  * The way out of a saddle for the methods without a Jacobian (CCD, FABRIK), for when one of their
- * iterations made (almost) no progress: the straight chain with its target on its own line is a
- * point where every CCD update and both FABRIK passes leave the chain as it is, collinear (each
- * joint sees the effector and the target on one line through it, and no turn of one joint alone
- * brings them closer). From the skeleton's current pose, as escapeSaddle does for the Jacobian
+ * iterations made (almost) no progress: a chain lying on one line with its target on that line (the
+ * straight start, or a chain CCD has folded flat onto it) can be such a point. Each joint sees the
+ * effector and the target on one line through its pivot, so where no joint has the target behind
+ * it, no turn of one joint alone brings them closer, and both FABRIK passes keep the points on the
+ * line. From the skeleton's current pose, as escapeSaddle does for the Jacobian
  * methods: a turn along a direction of negative curvature of ½|e|², if one lowers the error. For
  * one position goal without spherical joints on its path (the case of ./newtonStretch.ts), and no
  * obstacles; elsewhere these methods are left as they are. `ws` is a Jacobian workspace for the
