@@ -103,7 +103,7 @@ export class FormulaPanel {
     const e = n(vec(j.e, 3, 6)), dq = n(vec(j.dq, 1, 6, 180 / Math.PI));
     const out: Node[] = [];
     // a target out of reach: every Jacobian method takes a Newton step there (core/ik/newtonStretch.ts)
-    if (j.saddle) {
+    if (t.saddle) {
       // a saddle (e.g. the straight start): no method moves along Jᵀe = 0 (core/ik/jacobianCommon.ts escapeSaddle)
       out.push(note(h('span', { class: 'kp-clamp' }, 'saddle'), ': the method\'s own step made no progress (Jᵀe ≈ 0), so the chain turns where ½|e|² curves down'));
       out.push(eq(v('Δθ'), ' = ±Δθ', h('sub', {}, 'max'), ' ', v('d'), ',  ', v('d'), h('sup', {}, 'T'), v('H'), v('d'), ' < 0'));

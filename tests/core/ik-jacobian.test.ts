@@ -442,10 +442,10 @@ describe('Jacobian transpose: Buss\'s optimal α', () => {
   it('the step is α Jᵀe with that α', () => {
     const sk = new Skeleton(loadChain('spatial7'));
     fc.assert(fc.property(arbQ(sk.dof, 1.5), offsetArb, (q, offset) => {
-      const { jac } = smallStep(sk, q, jacobianTransposeSolver, {}, false, offset);
+      const { jac, trace } = smallStep(sk, q, jacobianTransposeSolver, {}, false, offset);
       // (a target just beyond a straight chain's reach gets a Newton step, one on its line just short
       // of the tip a turn out of the saddle: tested below)
-      fc.pre(!jac.newton && !jac.saddle);
+      fc.pre(!jac.newton && !trace.saddle);
       const { m, n, J, e, dq } = jac;
       const g = new Float64Array(n);
       for (let j = 0; j < n; j++) for (let i = 0; i < m; i++) g[j] += J[i * n + j] * e[i];
@@ -480,8 +480,8 @@ describe('pseudo-inverse: Δθ = J†e', () => {
   it('equals an independent pseudo-inverse (ml-matrix SVD) with the 0.01 cut-off, rank-deficient chains included', () => {
     const sk = new Skeleton(loadChain('planar10')); // 3 rows, z row zero: rank ≤ 2
     fc.assert(fc.property(arbQ(sk.dof, 2), offsetArb, (q, offset) => {
-      const { jac } = smallStep(sk, q, pseudoInverseSolver, {}, false, [offset[0], offset[1], 0]);
-      fc.pre(jac.stepScale === 1 && jac.blockedCount === 0 && !jac.newton && !jac.saddle);
+      const { jac, trace } = smallStep(sk, q, pseudoInverseSolver, {}, false, [offset[0], offset[1], 0]);
+      fc.pre(jac.stepScale === 1 && jac.blockedCount === 0 && !jac.newton && !trace.saddle);
       const { m, n, J, e, dq } = jac;
       const A = new Matrix(Array.from({ length: m }, (_, i) => Array.from(J.subarray(i * n, i * n + n))));
       const svd = new SingularValueDecomposition(A, { autoTranspose: true });

@@ -36,7 +36,7 @@ function fromStraight(sk: Skeleton, t: number[], solver: Solver) {
   sk.forward();
   let saddles = 0;
   const result = solve(makeProblem(sk, [{ position: t }]), solver, { maxIterations: 1000 }, {
-    onStep: (trace) => { if (trace.saddle || trace.jacobian?.saddle) saddles++; },
+    onStep: (trace) => { if (trace.saddle) saddles++; },
   });
   return { result, saddles };
 }

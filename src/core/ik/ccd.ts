@@ -64,7 +64,7 @@
 import { JointKind, type Skeleton } from '../chain/skeleton';
 import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '../math/quaternion';
 import { recordDistance } from './goals';
-import { leaveSaddle, saddleWorkspace, SADDLE_PROGRESS, type SaddleScratch } from './jacobianCommon';
+import { leaveSaddleAfter, type SaddleScratch } from './jacobianCommon';
 import type { CcdSubstep, IkProblem, Obstacle, Solver, SolverOptions, StepTrace } from './types';
 
 /** How one joint update moves: a turn about an axis, a slide along one, a screw, or a ball joint. */
@@ -305,20 +305,14 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
 
 /**
  * After a whole sweep (end = the update count) that made (almost) no progress: the way out of a
- * saddle (jacobianCommon.ts leaveSaddle), such as the straight chain with its target on its own
+ * saddle (jacobianCommon.ts leaveSaddleAfter), such as the straight chain with its target on its own
  * line, where every joint sees the effector and the target on one line through its pivot and no
- * single turn helps, so the sweep leaves the chain as it is. Then the trace's errors after.
+ * single turn helps, so the sweep leaves the chain as it is. Then the trace's orientation error.
  */
 function finishSweep(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions, end: number): void {
-  const trace = ws.trace;
-  trace.saddle = false;
-  // (only short of the tolerance, where solve() would go on: a converged sweep also makes no progress)
-  if (end === ws.updateCount && problem.goals.length === 1 && !problem.goals[0].rotation && trace.errorAfter > options.tolerance
-    && !(trace.errorAfter < (1 - SADDLE_PROGRESS) * trace.errorBefore)) {
-    trace.saddle = leaveSaddle(problem, saddleWorkspace(problem, ws.saddle, 'ccd'), options);
-    recordDistance(problem, trace, true);
-  }
-  recordOrientation(problem, trace);
+  if (end === ws.updateCount) leaveSaddleAfter(problem, ws.trace, ws.saddle, options);
+  else ws.trace.saddle = false;
+  recordOrientation(problem, ws.trace);
 }
 
 

@@ -113,7 +113,7 @@ import { JointKind, type Skeleton } from '../chain/skeleton';
 import { multiplyRigid } from '../math/transform';
 import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '../math/quaternion';
 import { maxOrientationError, recordDistance } from './goals';
-import { leaveSaddle, saddleWorkspace, SADDLE_PROGRESS, type SaddleScratch } from './jacobianCommon';
+import { leaveSaddleAfter, type SaddleScratch } from './jacobianCommon';
 import { DEFAULT_OPTIONS, type IkProblem, type Solver, type SolverOptions, type StepTrace } from './types';
 
 /** Step 5 (see the top): an iteration that removed less than this share of the error gets the effectors' sweep. */
@@ -295,14 +295,8 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, optio
   }
   extendStep(problem, ws);
   // 6. still no progress: perhaps a saddle, such as the straight chain with its target on its own
-  // line, which both passes leave collinear (jacobianCommon.ts leaveSaddle)
-  trace.saddle = false;
-  // (only short of the tolerance, where solve() would go on: a converged pass also makes no progress)
-  if (problem.goals.length === 1 && !problem.goals[0].rotation && trace.errorAfter > options.tolerance
-    && !(trace.errorAfter < (1 - SADDLE_PROGRESS) * trace.errorBefore)) {
-    trace.saddle = leaveSaddle(problem, saddleWorkspace(problem, ws.saddle, 'fabrik'), options);
-    recordDistance(problem, trace, true);
-  }
+  // line, which both passes leave collinear (jacobianCommon.ts leaveSaddleAfter)
+  leaveSaddleAfter(problem, trace, ws.saddle, options);
   recordPositions(sk, trace.fabrik!.backward);
   trace.orientationErrorAfter = maxOrientationError(problem);
   return trace;

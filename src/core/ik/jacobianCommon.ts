@@ -34,7 +34,7 @@
 import { analyticJacobian } from '../chain/jacobian';
 import { JointKind, type Skeleton } from '../chain/skeleton';
 import { choleskyFactor, jjt, type SvdWorkspace } from '../math/linalg';
-import { orientationAngle, writeOrientationError } from './goals';
+import { orientationAngle, recordDistance, writeOrientationError } from './goals';
 import { beyondReach, negativeCurvature, newtonStep, newtonStretchOf, retryNewton, type NewtonStretch } from './newtonStretch';
 import type { IkProblem, SolverName, SolverOptions, StepTrace } from './types';
 
@@ -138,8 +138,6 @@ export class JacobianRecord {
   newton = false;
   /** that step's μ (0 when `newton` is false); DLS's `lambda` is then √μ */
   mu = 0;
-  /** whether Δθ is a turn along a direction of negative curvature, the method's own step having made no progress (escapeSaddle) */
-  saddle = false;
   #ws: JacobianWorkspace | null = null;
 
   constructor(
@@ -198,7 +196,7 @@ export function createJacobianWorkspace(problem: IkProblem, solver: SolverName, 
   const jacobian = new JacobianRecord(m, n, J, e, dq);
   if (spec.scalar === 'alpha') jacobian.alpha = 0;
   if (spec.scalar === 'lambda') jacobian.lambda = 0;
-  const trace: JacobianStepTrace = { solver, errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, jacobian };
+  const trace: JacobianStepTrace = { solver, errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, saddle: false, jacobian };
   const ws: JacobianWorkspace = {
     solver,
     m,
@@ -366,7 +364,7 @@ export function beginJacobianStep(problem: IkProblem, ws: JacobianWorkspace, opt
   ws.meritBefore = 0.5 * phi;
   if (ws.spectrum) ws.spectrum.fresh = false;
   if (ws.newton !== null) ws.newton.taken = false; // no Newton step yet this iteration
-  ws.trace.jacobian.saddle = false;
+  ws.trace.saddle = false;
   let s = 0;
   for (let i = 0; i < ws.m; i++) s += e[i] * e[i];
   ws.errorNorm = Math.sqrt(s);
@@ -611,6 +609,20 @@ export function saddleWorkspace(problem: IkProblem, scratch: SaddleScratch, solv
 export const SADDLE_PROGRESS = 1e-6;
 
 /**
+ * The end of a CCD sweep or a FABRIK iteration: where it made (almost) no progress while still short
+ * of the tolerance (a converged iteration makes none either, and solve() stops before it), and the
+ * problem is one position goal, the way out of a saddle (leaveSaddle), with `scratch`'s workspace.
+ * Sets trace.saddle, and trace.errorAfter when the chain was turned.
+ */
+export function leaveSaddleAfter(problem: IkProblem, trace: StepTrace, scratch: SaddleScratch, options: SolverOptions): void {
+  trace.saddle = false;
+  if (problem.goals.length !== 1 || problem.goals[0].rotation || !(trace.errorAfter > options.tolerance)) return;
+  if (trace.errorAfter < (1 - SADDLE_PROGRESS) * trace.errorBefore) return;
+  trace.saddle = leaveSaddle(problem, saddleWorkspace(problem, scratch, trace.solver), options);
+  if (trace.saddle) recordDistance(problem, trace, true);
+}
+
+/**
  * The way out of a saddle for the methods without a Jacobian (CCD, FABRIK), for when one of their
  * iterations made (almost) no progress: a chain lying on one line with its target on that line (the
  * straight start, or a chain CCD has folded flat onto it) can be such a point. Each joint sees the
@@ -774,7 +786,7 @@ function turnOutOfSaddle(problem: IkProblem, ws: JacobianWorkspace): boolean {
       merit(problem, ws);
       if (ws.meritAfter < saddleTurn[1]) {
         ws.trace.jacobian.stepScale = 1;
-        ws.trace.jacobian.saddle = true;
+        ws.trace.saddle = true;
         if (ws.newton !== null) ws.newton.taken = false; // Δθ is this turn, not a Newton step
         return true;
       }

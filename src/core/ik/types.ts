@@ -146,10 +146,12 @@ export interface StepTrace {
     /** Δθ is a Newton step (H + μI)Δθ = Jᵀe for a target out of reach, not the method's own (./newtonStretch.ts); mu its μ, else 0 */
     newton?: boolean;
     mu?: number;
-    /** Δθ is a turn along a direction of negative curvature where the method's own step made no progress (a saddle, such as the straight start; jacobianCommon.ts escapeSaddle) */
-    saddle?: boolean;
   };
-  /** CCD, FABRIK: the iteration made no progress and ended with a turn out of a saddle (jacobianCommon.ts leaveSaddle) */
+  /**
+   * The iterative solvers: the method's own update made no progress, and the iteration turned the
+   * chain along a direction of negative curvature instead, out of a saddle such as the straight start
+   * (jacobianCommon.ts escapeSaddle; CCD and FABRIK through leaveSaddleAfter)
+   */
   saddle?: boolean;
   /** FABRIK: joint positions (3 per point) after the forward and the backward pass */
   fabrik?: { forward: Float64Array; backward: Float64Array };
