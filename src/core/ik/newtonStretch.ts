@@ -162,14 +162,17 @@ export function newtonStep(problem: IkProblem, ws: JacobianWorkspace, options: S
   // 2nd ed., §3.4, Algorithm 3.3, "Cholesky with added multiple of the identity") and |Δθ| ≤ maxStep
   // (the trust region of that radius; ibid. §4.3: its solution is (H + μI)Δθ = Jᵀe with μ ≥ 0 and
   // H + μI positive semi-definite).
+  // (H's generators and the right side are set up once; each μ is one more elimination)
   const radius2 = options.maxStep * options.maxStep;
+  let solved = newtonDirection(problem, ws);
   for (let k = 0; k < MAX_SHIFTS; k++) {
-    if (newtonDirection(problem, ws)) {
+    if (solved) {
       let xx = 0;
       for (let v = 0; v < ws.n; v++) xx += ws.dq[v] * ws.dq[v];
       if (xx <= radius2) return true;
     }
     raiseNewtonDamping(path, 2); // √μ·2
+    solved = shiftedSolve(ws);
   }
   return false;
 }
@@ -196,11 +199,12 @@ export function raiseNewtonDamping(path: NewtonStretch, attempt: number): void {
  * turns it toward the gradient Jᵀe and shortens it). H + μI stays positive definite as μ grows, so
  * the fallback, halving the rejected step (the default retry, halveStep), is only a safeguard.
  */
-export function retryNewton(problem: IkProblem, ws: JacobianWorkspace, _options: SolverOptions, attempt: number): number {
+export function retryNewton(_problem: IkProblem, ws: JacobianWorkspace, _options: SolverOptions, attempt: number): number {
   const path = ws.newton as NewtonStretch;
   const wasNewton = path.taken;
   raiseNewtonDamping(path, attempt);
-  if (newtonDirection(problem, ws)) return 1;
+  // H and Jᵀe are this step's, set up by its newtonStep: only μ changes
+  if (shiftedSolve(ws)) return 1;
   path.taken = wasNewton; // ws.dq is untouched: the step rejected last, halved below
   for (let v = 0; v < ws.n; v++) ws.dq[v] *= 0.5;
   return 0.5;
@@ -236,6 +240,15 @@ export function newtonDirection(problem: IkProblem, ws: JacobianWorkspace): bool
     const v = path.variable[k];
     path.rhs[k] = J[v] * e[0] + J[n + v] * e[1] + J[2 * n + v] * e[2];
   }
+  return shiftedSolve(ws);
+}
+
+/**
+ * newtonDirection for another μ (√μ in path.scalars[0]) with the generators and right side already
+ * in place: the elimination and the substitution into ws.dq. Sets path.taken to the result.
+ */
+function shiftedSolve(ws: JacobianWorkspace): boolean {
+  const path = ws.newton as NewtonStretch;
   path.scalars[1] = path.scalars[0] * path.scalars[0];
   path.taken = path.scalars[2] > 0 && eliminate(ws, path);
   if (!path.taken) return false;
