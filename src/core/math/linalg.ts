@@ -564,19 +564,8 @@ export function svd(J: Float64Array, m: number, n: number, ws: SvdWorkspace): Sv
       s += v * v;
     }
     sigma[k] = s;
-    order[k] = k;
   }
-  for (let c = 1; c < q; c++) {
-    // stable insertion sort, as in step 5: the same input gives the same order
-    const k = order[c];
-    const s = sigma[k];
-    let d = c - 1;
-    while (d >= 0 && sigma[order[d]] < s) {
-      order[d + 1] = order[d];
-      d--;
-    }
-    order[d + 1] = k;
-  }
+  orderByDecreasing(order, sigma, q);
   R.fill(0);
   for (let c = 0; c < q; c++) {
     const k = order[c];
@@ -726,19 +715,9 @@ export function svd(J: Float64Array, m: number, n: number, ws: SvdWorkspace): Sv
     done[c] = 1;
   }
 
-  // ── 5. Sort σ descending (stable insertion sort of a permutation: ties keep index order). ──
+  // ── 5. Sort σ descending. ──
   const perm = ws.perm;
-  for (let c = 0; c < q; c++) perm[c] = c;
-  for (let c = 1; c < q; c++) {
-    const pc = perm[c];
-    const s = sigma[pc];
-    let d = c - 1;
-    while (d >= 0 && sigma[perm[d]] < s) {
-      perm[d + 1] = perm[d];
-      d--;
-    }
-    perm[d + 1] = pc;
-  }
+  orderByDecreasing(perm, sigma, q);
 
   // ── 6. Write U, σ, V in sorted order (row-major, r columns). ──
   // sigma is permuted in place through `coef` as a temporary (it is free until pseudoInverseApply).
@@ -780,6 +759,24 @@ export function pseudoInverseApply(
 }
 
 const cutoffBox = new Float64Array(1);
+
+/**
+ * perm[0..q) ← the indices 0..q−1 in order of decreasing key[index]: a stable insertion sort (ties
+ * keep index order, so the same input always gives the same order), for the few columns of an SVD.
+ */
+function orderByDecreasing(perm: Int32Array, key: Float64Array, q: number): void {
+  for (let c = 0; c < q; c++) perm[c] = c;
+  for (let c = 1; c < q; c++) {
+    const k = perm[c];
+    const s = key[k];
+    let d = c - 1;
+    while (d >= 0 && key[perm[d]] < s) {
+      perm[d + 1] = perm[d];
+      d--;
+    }
+    perm[d + 1] = k;
+  }
+}
 
 /**
  * pseudoInverseApply with the cut-off ratio read from ratio[0]: the solvers' form. V8 boxes a double
