@@ -46,7 +46,7 @@
  *
  * Measured (the benchmark's unreachable targets, straight start, 100 iterations, within 1e-3 m of
  * the closest reachable distance): every method stretches 100 % on planar3, planar10, spatial7 and
- * snake100, and 94 % on snake1000 (100 % with 200 iterations; the six left slide slowly along a
+ * snake100, and 93 % on snake1000 (100 % with 200 iterations; the seven left slide slowly along a
  * shallow valley, the second joint turned past the vertical). The first version took the method's
  * own step wherever H + μI was not positive definite; those Gauss–Newton steps bent the chain into
  * hairpins (two neighbouring joints at ±π about crossed axes, a local minimum 2× that link's length
