@@ -64,15 +64,13 @@
 import { JointKind, type Skeleton } from '../chain/skeleton';
 import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '../math/quaternion';
 import { recordDistance } from './goals';
-import { leaveSaddleAfter, type SaddleScratch } from './jacobianCommon';
-import type { CcdSubstep, IkProblem, Obstacle, Solver, SolverOptions, StepTrace } from './types';
+import { leaveSaddleAfter } from './jacobianCommon';
+import { DEFAULT_OPTIONS, resetLayerTrace, type IkProblem, type Obstacle, type Solver, type SolverOptions, type StepTrace } from './types';
+import { lectureCcdSweep } from './lecture/ccd';
+import { lectureStep } from './registry';
+import { Direction, Update, createCcdWorkspace, ensureUpdates, hasOrientation, loadGoals, recordOrientation, type CcdWorkspace } from './ccdWorkspace';
 
-/** How one joint update moves: a turn about an axis, a slide along one, a screw, or a ball joint. */
-const Update = { Hinge: 0, Slide: 1, Screw: 2, Ball: 3 } as const;
-type Update = (typeof Update)[keyof typeof Update];
-
-/** A slide's direction: the joint axis, or a planar joint's in-plane e1 or e2. */
-const Direction = { Axis: 0, E1: 1, E2: 2 } as const;
+export { ccdUpdateCount, createCcdWorkspace, type CcdWorkspace } from './ccdWorkspace';
 
 /** Scratch for the spherical joints' quaternions (x, y, z, w ×3), at module scope: no allocation. */
 const quat = /* @__PURE__ */ new Float64Array(12);
@@ -90,163 +88,6 @@ const frame = /* @__PURE__ */ new Float64Array(20);
 /** frame[17], frame[18]: cos and sin of the turn chosen, known without trigonometry when frame[19] = 1 (see moveBelow). */
 const COS = 17, SIN = 18, TRIG = 19;
 
-export interface CcdWorkspace {
-  /** the joint updates of one sweep, in order (tip to root): joint, first variable, kind, slide direction */
-  updateCount: number;
-  updateJoint: Int32Array;
-  updateVariable: Int32Array;
-  updateKind: Uint8Array;
-  updateDirection: Uint8Array;
-  /** one record per update, reused every sweep */
-  substeps: CcdSubstep[];
-  trace: StepTrace;
-  /** per goal, during a sweep: its effector's world position (3) and world axes x, y, z (9) */
-  effector: Float64Array;
-  effectorAxes: Float64Array;
-  /** what the update list was built for: it is rebuilt when the locks or the goals' effectors change */
-  builtLocked: Uint8Array;
-  builtGoals: Int32Array;
-  /** obstacles only: world origins of each joint before and after its own motion, and of each effector */
-  jointOrigin: Float64Array;
-  linkOrigin: Float64Array;
-  effectorOrigin: Float64Array;
-  /** joint i's subtree is skeleton.order[orderIndex[i] .. subtreeEnd[i]) (the order is depth-first) */
-  orderIndex: Int32Array;
-  subtreeEnd: Int32Array;
-  /** the sweep in progress uses the plain rule (the look-ahead is off or did not help) */
-  plain: boolean;
-  /** ball joints' scratch: per goal, r = p − o and the three effector axes (12 numbers) */
-  ballVectors: Float64Array;
-  /** q at the start of the sweep, to redo it with the plain rule */
-  qStart: Float64Array;
-  /** the sub-step records in root-to-tip order (the same objects as `substeps`), for reversed sweeps */
-  substepsReversed: CcdSubstep[];
-  /** per goal: its effector's reach bound from the root (Skeleton.reachUpperBound) and that root joint */
-  goalReach: Float64Array;
-  goalRoot: Int32Array;
-  /** whether some goal has an orientation (else the effector axes are not tracked during a sweep) */
-  orientation: boolean;
-  /** some update is a ball joint (reversed sweeps do not carry the moved frames a ball needs) */
-  hasBall: boolean;
-  /** the sweep in progress runs root to tip (a single goal beyond reach, see "Unreachable targets") */
-  reverse: boolean;
-  /**
-   * reversed sweeps: the rigid motion made so far in this sweep by the joints above the one being
-   * updated, as the columns of its rotation (0..8) and its translation (9..11); it carries the
-   * frames of the last forward() to where the joint now is
-   */
-  carried: Float64Array;
-  /** for a sweep that made no progress: the way out of a saddle (jacobianCommon.ts leaveSaddle) */
-  saddle: SaddleScratch;
-}
-
-export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
-  const sk = problem.skeleton;
-  const nJ = sk.jointCount;
-  const orderIndex = new Int32Array(nJ);
-  const subtreeEnd = new Int32Array(nJ);
-  for (let t = 0; t < nJ; t++) orderIndex[sk.order[t]] = t;
-  // subtree sizes, children before parents
-  const size = new Int32Array(nJ).fill(1);
-  for (let t = nJ - 1; t >= 0; t--) { const i = sk.order[t]; if (sk.parent[i] >= 0) size[sk.parent[i]] += size[i]; }
-  for (let i = 0; i < nJ; i++) subtreeEnd[i] = orderIndex[i] + size[i];
-  const ws: CcdWorkspace = {
-    updateCount: 0,
-    updateJoint: new Int32Array(0),
-    updateVariable: new Int32Array(0),
-    updateKind: new Uint8Array(0),
-    updateDirection: new Uint8Array(0),
-    substeps: [],
-    trace: { solver: 'ccd', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, substeps: [], saddle: false },
-    saddle: { ws: null, skeleton: null },
-    effector: new Float64Array(0),
-    effectorAxes: new Float64Array(0),
-    builtLocked: new Uint8Array(sk.dof),
-    builtGoals: new Int32Array(0),
-    jointOrigin: new Float64Array(3 * nJ),
-    linkOrigin: new Float64Array(3 * nJ),
-    effectorOrigin: new Float64Array(3 * sk.effectorCount),
-    orderIndex,
-    subtreeEnd,
-    plain: true,
-    ballVectors: new Float64Array(0),
-    qStart: new Float64Array(sk.dof),
-    substepsReversed: [],
-    goalReach: new Float64Array(0),
-    goalRoot: new Int32Array(0),
-    orientation: false,
-    hasBall: false,
-    reverse: false,
-    carried: new Float64Array(12),
-  };
-  buildUpdates(problem, ws);
-  return ws;
-}
-
-/** The list of joint updates of a sweep: tip to root, only joints that move some goal's effector. */
-function buildUpdates(problem: IkProblem, ws: CcdWorkspace): void {
-  const sk = problem.skeleton, nJ = sk.jointCount, locked = problem.locked;
-  const joints: number[] = [], variables: number[] = [], kinds: number[] = [], directions: number[] = [];
-  const add = (i: number, v: number, kind: Update, direction = 0) => {
-    if (locked[v]) return;
-    joints.push(i); variables.push(v); kinds.push(kind); directions.push(direction);
-  };
-  for (let t = nJ - 1; t >= 0; t--) {
-    const i = sk.order[t];
-    if (!problem.goals.some((g) => sk.moves[g.effector * nJ + i])) continue;
-    const v = sk.qOffset[i];
-    switch (sk.kind[i]) {
-      case JointKind.Revolute: add(i, v, Update.Hinge); break;
-      case JointKind.Prismatic: add(i, v, Update.Slide); break;
-      case JointKind.Cylindrical: add(i, v, Update.Hinge); add(i, v + 1, Update.Slide); break;
-      case JointKind.Screw: add(i, v, Update.Screw); break;
-      // planar: T(u·e1 + v·e2)·R(φ); φ is the outer motion, so it goes first on the way to the root
-      case JointKind.Planar: add(i, v + 2, Update.Hinge); add(i, v, Update.Slide, Direction.E1); add(i, v + 1, Update.Slide, Direction.E2); break;
-      case JointKind.Spherical:
-        if (!(locked[v] && locked[v + 1] && locked[v + 2])) { joints.push(i); variables.push(v); kinds.push(Update.Ball); directions.push(0); }
-        break;
-      default: break;
-    }
-  }
-  const n = joints.length;
-  ws.updateCount = n;
-  ws.updateJoint = Int32Array.from(joints);
-  ws.updateVariable = Int32Array.from(variables);
-  ws.updateKind = Uint8Array.from(kinds);
-  ws.updateDirection = Uint8Array.from(directions);
-  ws.substeps = Array.from({ length: n }, (_, u) => ({
-    joint: joints[u], pivot: [0, 0, 0], effector: [0, 0, 0], target: [0, 0, 0], axis: [0, 0, 1],
-    angle: 0, desired: 0, clampedByDamping: false, clampedByLimit: false, clampedByObstacle: false,
-  }));
-  ws.substepsReversed = ws.substeps.slice().reverse();
-  ws.hasBall = kinds.includes(Update.Ball);
-  ws.builtLocked.set(locked);
-  ws.builtGoals = Int32Array.from(problem.goals, (g) => g.effector);
-  const G = problem.goals.length;
-  ws.goalReach = Float64Array.from(problem.goals, (g) => sk.reachUpperBound(g.effector));
-  ws.goalRoot = Int32Array.from(problem.goals, (g) => {
-    let root = sk.effectorParent[g.effector];
-    while (sk.parent[root] >= 0) root = sk.parent[root];
-    return root;
-  });
-  ws.effector = new Float64Array(3 * G);
-  ws.effectorAxes = new Float64Array(9 * G);
-  ws.ballVectors = new Float64Array(12 * G);
-}
-
-/** Rebuilds the update list if the locks or the goals' effectors changed since it was built. */
-function ensureUpdates(problem: IkProblem, ws: CcdWorkspace): void {
-  let same = ws.builtGoals.length === problem.goals.length;
-  for (let g = 0; same && g < problem.goals.length; g++) same = ws.builtGoals[g] === problem.goals[g].effector;
-  for (let v = 0; same && v < problem.locked.length; v++) same = ws.builtLocked[v] === problem.locked[v];
-  if (!same) buildUpdates(problem, ws);
-}
-
-/** The number of joint updates in one sweep (what `ccdPartialSweep` counts). */
-export function ccdUpdateCount(problem: IkProblem, workspace: CcdWorkspace): number {
-  ensureUpdates(problem, workspace);
-  return workspace.updateCount;
-}
 
 /**
  * Performs the joint updates `from .. count − 1` of a sweep (for the playground's "Sub-step" button),
@@ -258,6 +99,12 @@ export function ccdUpdateCount(problem: IkProblem, workspace: CcdWorkspace): num
  * which agrees to rounding (about 1e-15), not bit for bit.
  */
 export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, options: SolverOptions, count: number, from = 0): StepTrace {
+  if (lectureStep('ccd', options)) return lectureCcdSweep(problem, workspace, options, count, from);
+  return enhancedCcdSweep(problem, workspace, options, count, from);
+}
+
+/** The enhanced sweep: the lecture's rule with the layers the options switch on (see the top). */
+export function enhancedCcdSweep(problem: IkProblem, workspace: CcdWorkspace, options: SolverOptions, count: number, from = 0): StepTrace {
   const ws = workspace, sk = problem.skeleton;
   ensureUpdates(problem, ws);
   // limits hold before the sweep (q may have been set by hand); forward() only if something moved
@@ -265,13 +112,19 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
   const end = Math.max(0, Math.min(count, ws.updateCount));
   const start = Math.max(0, Math.min(from, end));
   const trace = ws.trace;
+  trace.variant = 'enhanced';
+  const layers = trace.layers!;
+  resetLayerTrace(layers);
   recordDistance(problem, trace, false);
   ws.orientation = hasOrientation(problem);
+  ws.avoid = options.obstacleAvoidance && problem.obstacles.length > 0;
+  ws.wrap = options.limitWrap;
   loadGoals(problem, ws);
-  if (problem.obstacles.length > 0) loadPoints(sk, ws);
+  if (ws.avoid) loadPoints(sk, ws);
   // a single goal beyond reach: one plain sweep from the root to the tip (see "Unreachable targets")
   ws.reverse = reverseSweep(problem, ws, options);
   if (ws.reverse) {
+    layers.reverseSweep = true;
     ws.plain = true;
     resetCarried(ws);
     for (let k = start; k < end; k++) updateJoint(problem, ws, options, ws.updateCount - 1 - k);
@@ -291,9 +144,9 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
     sweepError(problem, ws, 0);
     for (let u = start; u < ws.updateCount; u++) updateJoint(problem, ws, options, u);
     sweepError(problem, ws, 1);
-    if (!(sweepErrors[1] <= sweepErrors[0])) ws.plain = true;
+    if (!(sweepErrors[1] <= sweepErrors[0])) { ws.plain = true; layers.lookaheadDropped = true; }
     done = !ws.plain && end === ws.updateCount;
-    if (!done) { sk.q.set(ws.qStart); loadGoals(problem, ws); }
+    if (!done) { sk.q.set(ws.qStart); loadGoals(problem, ws); layers.lookaheadUpdates = 0; layers.wrapped = 0; layers.betterEnd = 0; layers.obstacleCuts = 0; }
   }
   if (!done) for (let u = start; u < end; u++) updateJoint(problem, ws, options, u);
   sk.forward();
@@ -310,8 +163,12 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
  * single turn helps, so the sweep leaves the chain as it is. Then the trace's orientation error.
  */
 function finishSweep(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions, end: number): void {
-  if (end === ws.updateCount) leaveSaddleAfter(problem, ws.trace, ws.saddle, options);
-  else ws.trace.saddle = false;
+  ws.trace.saddle = false;
+  if (end === ws.updateCount && options.saddleEscape) {
+    const from = ws.trace.errorAfter;
+    leaveSaddleAfter(problem, ws.trace, ws.saddle, options);
+    if (ws.trace.saddle) { ws.trace.layers!.saddle = true; ws.trace.layers!.saddleFrom = from; }
+  }
   recordOrientation(problem, ws.trace);
 }
 
@@ -337,7 +194,7 @@ function finishSweep(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
 
 /** Whether this sweep runs root to tip: not the lecture's rule, no obstacles, no ball joints, one goal beyond reach. */
 function reverseSweep(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions): boolean {
-  if (options.ccdLookahead === false || problem.obstacles.length > 0 || problem.goals.length !== 1 || ws.hasBall) return false;
+  if (!options.ccdReverseSweep || ws.avoid || problem.goals.length !== 1 || ws.hasBall) return false;
   const t = problem.goals[0].position, F = problem.skeleton.jointFrame, b = 16 * ws.goalRoot[0];
   const dx = t[0] - F[b + 12], dy = t[1] - F[b + 13], dz = t[2] - F[b + 14];
   return Math.sqrt(dx * dx + dy * dy + dz * dz) > ws.goalReach[0] + 1e-12;
@@ -380,35 +237,6 @@ function composeCarried(ws: CcdWorkspace): void {
   }
 }
 
-/** Whether some goal has an orientation to match. */
-function hasOrientation(problem: IkProblem): boolean {
-  for (let g = 0; g < problem.goals.length; g++) if (problem.goals[g].rotation && problem.goals[g].orientationWeight > 0) return true;
-  return false;
-}
-
-/**
- * trace.orientationErrorAfter ← the largest orientation error over the pose goals, radians: the angle
- * of R_goal·R_effᵀ, atan2(sin θ, cos θ) from its skew part and trace, as goals.ts's
- * maxOrientationError computes it, but stored rather than returned (a returned double is boxed).
- */
-function recordOrientation(problem: IkProblem, trace: StepTrace): void {
-  const f = problem.skeleton.effectorFrame;
-  let e = 0;
-  for (let g = 0; g < problem.goals.length; g++) {
-    const R = problem.goals[g].rotation;
-    if (!R) continue;
-    const b = 16 * problem.goals[g].effector;
-    const e00 = f[b], e10 = f[b + 1], e20 = f[b + 2], e01 = f[b + 4], e11 = f[b + 5], e21 = f[b + 6], e02 = f[b + 8], e12 = f[b + 9], e22 = f[b + 10];
-    const m00 = R[0] * e00 + R[1] * e01 + R[2] * e02, m01 = R[0] * e10 + R[1] * e11 + R[2] * e12, m02 = R[0] * e20 + R[1] * e21 + R[2] * e22;
-    const m10 = R[3] * e00 + R[4] * e01 + R[5] * e02, m11 = R[3] * e10 + R[4] * e11 + R[5] * e12, m12 = R[3] * e20 + R[4] * e21 + R[5] * e22;
-    const m20 = R[6] * e00 + R[7] * e01 + R[8] * e02, m21 = R[6] * e10 + R[7] * e11 + R[8] * e12, m22 = R[6] * e20 + R[7] * e21 + R[8] * e22;
-    const vx = m21 - m12, vy = m02 - m20, vz = m10 - m01;
-    const angle = Math.atan2(0.5 * Math.sqrt(vx * vx + vy * vy + vz * vz), 0.5 * (m00 + m11 + m22 - 1));
-    if (angle > e) e = angle;
-  }
-  trace.orientationErrorAfter = e;
-}
-
 /** The sweep's error before (0) and after (1) the look-ahead sweep (a typed array keeps them unboxed). */
 const sweepErrors = /* @__PURE__ */ new Float64Array(2);
 
@@ -427,16 +255,6 @@ function sweepError(problem: IkProblem, ws: CcdWorkspace, slot: number): void {
     }
   }
   sweepErrors[slot] = sum;
-}
-
-/** Copies each goal's effector position and axes from the frames of the last forward(). */
-function loadGoals(problem: IkProblem, ws: CcdWorkspace): void {
-  const E = problem.skeleton.effectorFrame;
-  for (let g = 0; g < problem.goals.length; g++) {
-    const b = 16 * problem.goals[g].effector;
-    ws.effector[3 * g] = E[b + 12]; ws.effector[3 * g + 1] = E[b + 13]; ws.effector[3 * g + 2] = E[b + 14];
-    for (let c = 0; c < 3; c++) for (let r = 0; r < 3; r++) ws.effectorAxes[9 * g + 3 * c + r] = E[b + 4 * c + r];
-  }
 }
 
 /** Obstacles only: copies every joint's and effector's world origin from the frames. */
@@ -545,7 +363,7 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
     if (h !== 0) { scalars[Out.x] = desired; refineScrew(); desired = scalars[Out.screw]; }
     else {
       const pu = lookaheadUpdate(problem, ws, u);
-      if (pu >= 0) { lookaheadTurn(problem, ws, u, pu); desired = newtonState[2]; }
+      if (pu >= 0) { lookaheadTurn(problem, ws, u, pu); desired = newtonState[2]; ws.trace.layers!.lookaheadUpdates++; }
     }
     rec.desired = desired;
     let turn = desired * overshoot;
@@ -554,8 +372,16 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
     const a = Math.max(lo - q[v], -damping), b = Math.min(hi - q[v], damping);
     if (!(turn >= a && turn <= b)) {
       scalars[Out.turn] = turn; scalars[Out.lo] = a; scalars[Out.hi] = b;
-      if (limitTurn(h === 0)) rec.clampedByLimit = true;
-      turn = scalars[Out.limited];
+      if (ws.wrap) {
+        // the limit-wrap layer: the same turn ± 2π, else the better end of the range
+        if (limitTurn(h === 0)) rec.clampedByLimit = true; else ws.trace.layers!.wrapped++;
+        if (rec.clampedByLimit && scalars[Out.limited] !== (turn < a ? a : b)) ws.trace.layers!.betterEnd++;
+        turn = scalars[Out.limited];
+      } else {
+        // the lecture: the limits clamp the value
+        turn = turn < a ? a : b;
+        rec.clampedByLimit = true;
+      }
     }
     angle = turn; slide = h * turn;
     if (turn !== desired || h !== 0) frame[TRIG] = 0;
@@ -582,10 +408,11 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
     if (applyBall(problem, i, ox0, oy0, oz0, motion[6], motion[7], motion[8], 1)) rec.clampedByLimit = true;
     angle = ballMotion(sk, i, ox0, oy0, oz0);
     ax = motion[3]; ay = motion[4]; az = motion[5];
-    if (problem.obstacles.length > 0 && angle !== 0) {
+    if (ws.avoid && angle !== 0) {
       const fraction = obstacleFraction(problem, ws, i, ox, oy, oz, ax, ay, az, angle, 0);
       if (fraction < 1) {
         rec.clampedByObstacle = true;
+        ws.trace.layers!.obstacleCuts++;
         // the same rotation, cut back: R_old·exp(fraction·angle·k) with k its local axis
         const k = fraction * angle;
         const kx = L[f] * ax + L[f + 1] * ay + L[f + 2] * az, ky = L[f + 4] * ax + L[f + 5] * ay + L[f + 6] * az, kz = L[f + 8] * ax + L[f + 9] * ay + L[f + 10] * az;
@@ -601,9 +428,9 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
     return;
   }
 
-  if (problem.obstacles.length > 0 && (angle !== 0 || slide !== 0)) {
+  if (ws.avoid && (angle !== 0 || slide !== 0)) {
     const fraction = obstacleFraction(problem, ws, i, ox, oy, oz, ax, ay, az, angle, slide);
-    if (fraction < 1) { angle *= fraction; slide *= fraction; rec.clampedByObstacle = true; frame[TRIG] = 0; }
+    if (fraction < 1) { angle *= fraction; slide *= fraction; rec.clampedByObstacle = true; frame[TRIG] = 0; ws.trace.layers!.obstacleCuts++; }
   }
   // apply, keeping the limits exact despite rounding; the change actually made is what moves the points
   const before = q[v];
@@ -734,12 +561,12 @@ function limitTurn(wrap: boolean): boolean {
  * of snake1000 fit a frame (≈ 1.7 ms against ≈ 7 ms). Short spatial chains need it (spatial7: 95.6 %
  * plain, 100 % with it).
  */
-export const LOOKAHEAD_MAX_VARIABLES = 32;
+export const LOOKAHEAD_MAX_VARIABLES = DEFAULT_OPTIONS.lookaheadMaxVariables;
 
 /** The look-ahead needs the next joint's turn to be made in full: no damping, overshoot or obstacles. */
 function lookaheadAllowed(problem: IkProblem, options: SolverOptions): boolean {
-  if (options.ccdLookahead === false || options.damping !== Infinity || options.overshoot !== 1 || problem.obstacles.length > 0) return false;
-  return options.ccdLookahead === true || problem.skeleton.dof <= LOOKAHEAD_MAX_VARIABLES;
+  if (!options.ccdLookahead || options.damping !== Infinity || options.overshoot !== 1 || (options.obstacleAvoidance && problem.obstacles.length > 0)) return false;
+  return problem.skeleton.dof <= options.lookaheadMaxVariables;
 }
 
 /**
@@ -1153,7 +980,7 @@ function moveBelow(problem: IkProblem, ws: CcdWorkspace, i: number): void {
     // axes are directions: rotate about the origin, no slide
     if (angle !== 0 && ws.orientation) for (let k = 0; k < 3; k++) movePoint(ws.effectorAxes, 9 * g + 3 * k, 0, 0, 0, ax, ay, az, c, s, 0);
   }
-  if (problem.obstacles.length === 0) return;
+  if (!ws.avoid) return;
   const start = ws.orderIndex[i], end = ws.subtreeEnd[i];
   for (let t = start; t < end; t++) {
     const j = sk.order[t];
@@ -1269,7 +1096,7 @@ function distance(P: Float64Array, b: number, x: number, y: number, z: number): 
 
 export const ccdSolver: Solver = {
   name: 'ccd',
-  options: ['damping', 'overshoot', 'ccdLookahead'],
+  options: ['damping', 'overshoot', 'ccdLookahead', 'lookaheadMaxVariables', 'ccdReverseSweep', 'limitWrap', 'saddleEscape', 'obstacleAvoidance'],
   createWorkspace: (problem) => createCcdWorkspace(problem),
   step: (problem, workspace, options) => ccdPartialSweep(problem, workspace as CcdWorkspace, options, Infinity),
 };

@@ -86,7 +86,11 @@
  * point-Jacobian row per link near a sphere).
  */
 import { choleskySolve, choleskySubstitute, jjt, mulJ, mulJt } from '../math/linalg';
+import { lectureDls } from './lecture/dls';
+import { lectureJacobianStep } from './lecture/jacobianStep';
+import { lectureStep } from './registry';
 import {
+  beginEnhancedStep,
   beginJacobianStep,
   createJacobianWorkspace,
   deepestPenetration,
@@ -124,7 +128,11 @@ export interface DlsWorkspace extends JacobianWorkspace {
  * ('fixed') or options.lambda·|e| ('adaptive', the default), |e| = ws.errorNorm.
  */
 export function setDamping(options: SolverOptions, ws: DlsWorkspace): void {
-  ws.lambdaNow = options.dampingMode === 'fixed' ? options.lambda * ws.reach : options.lambda * ws.errorNorm;
+  // the adaptive-damping layer: λ = factor·|e|; else the lecture's constant λ
+  if (options.adaptiveDamping > 0) {
+    ws.lambdaNow = options.adaptiveDamping * ws.errorNorm;
+    ws.trace.layers!.adaptiveLambda = ws.lambdaNow;
+  } else ws.lambdaNow = options.lambda;
 }
 
 /**
@@ -215,12 +223,12 @@ function addObstacleTask(problem: IkProblem, ws: DlsWorkspace): number {
  * gradient Jᵀe and shortens it, so some λ always lowers the error; merely shortening the
  * Gauss–Newton step (halving) fails near a singularity, where its direction is the problem.
  */
-function raiseDamping(problem: IkProblem, workspace: JacobianWorkspace, _options: SolverOptions, attempt: number): number {
+function raiseDamping(problem: IkProblem, workspace: JacobianWorkspace, options: SolverOptions, attempt: number): number {
   const ws = workspace as DlsWorkspace;
   // μ·2^attempt, i.e. λ·√(2^attempt), from at least 1e-3·L, so that a λ of 0 (or a tiny adaptive
   // one) grows; dlsDirection raises λ and sets the trace's
   dlsDirection(ws, attempt);
-  if (problem.obstacles.length > 0) addObstacleTask(problem, ws);
+  if (options.obstacleAvoidance && problem.obstacles.length > 0) addObstacleTask(problem, ws);
   return 1;
 }
 
@@ -235,7 +243,7 @@ function obstaclesRespected(problem: IkProblem, workspace: JacobianWorkspace): b
 
 export const dlsSolver: Solver = {
   name: 'dls',
-  options: ['lambda', 'dampingMode', 'maxStep', 'clampDistance'],
+  options: ['lambda', 'adaptiveDamping', 'lineSearch', 'newtonStretch', 'saddleEscape', 'limitBlocking', 'limitWrap', 'maxStep', 'clampDistance', 'obstacleAvoidance'],
   createWorkspace(problem: IkProblem): DlsWorkspace {
     const base = createJacobianWorkspace(problem, 'dls', { svd: false, scalar: 'lambda' });
     const n = base.n;
@@ -252,12 +260,18 @@ export const dlsSolver: Solver = {
   },
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as DlsWorkspace;
+    if (lectureStep('dls', options)) {
+      lectureJacobianStep(problem, ws, options, lectureDls);
+      setManipulabilityFromGram(ws, ws.JJt, ws.spectrum!.work);
+      return ws.trace;
+    }
+    beginEnhancedStep(ws, options);
     beginJacobianStep(problem, ws, options);
     // DLS, or out of reach the Newton step; limit passes (jacobianCommon.ts)
     jacobianDirection(problem, ws, options, direction);
-    const obstacles = problem.obstacles.length > 0;
+    const obstacles = options.obstacleAvoidance && problem.obstacles.length > 0;
     if (obstacles) {
-      addObstacleTask(problem, ws);
+      ws.trace.layers!.obstacleCuts = addObstacleTask(problem, ws);
       ws.allowedPenetration = Math.max(0, deepestPenetration(problem, ws.segments, ws.ends));
     }
     const newton = ws.newton !== null && ws.newton.taken;
@@ -266,6 +280,7 @@ export const dlsSolver: Solver = {
     // by a retry's obstacle term
     if (newton) jjt(ws.JJt, ws.J, ws.m, ws.n);
     setManipulabilityFromGram(ws, ws.JJt, ws.spectrum!.work);
+    // the line search retries with λ raised (raiseDamping)
     const trace = finishJacobianStep(problem, ws, options, obstacles ? obstaclesRespected : null, raiseDamping);
     // a Newton step's damping, as a λ: √μ (μ as finally used, after any retry)
     if (trace.jacobian.newton) trace.jacobian.lambda = Math.sqrt(trace.jacobian.mu);

@@ -114,7 +114,8 @@ import { multiplyRigid } from '../math/transform';
 import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '../math/quaternion';
 import { maxOrientationError, recordDistance } from './goals';
 import { leaveSaddleAfter, type SaddleScratch } from './jacobianCommon';
-import { DEFAULT_OPTIONS, type IkProblem, type Solver, type SolverOptions, type StepTrace } from './types';
+import { DEFAULT_OPTIONS, createLayerTrace, resetLayerTrace, type IkProblem, type Solver, type SolverOptions, type StepTrace } from './types';
+import { createLectureFabrik, lectureFabrikStep, lectureFabrikSupport, type LectureFabrik } from './lecture/fabrik';
 
 /** Step 5 (see the top): an iteration that removed less than this share of the error gets the effectors' sweep. */
 const GAP = 0.1;
@@ -180,6 +181,8 @@ export interface FabrikWorkspace {
   saddle: SaddleScratch;
   /** the goals' effectors the lists were built for (rebuilt when they change) */
   builtGoals: Int32Array;
+  /** the lecture variant's points and state (./lecture/fabrik.ts), or null where it does not apply */
+  lecture: LectureFabrik | null;
 }
 
 /** Number of points in the trace's position arrays: each joint's origin, then each effector. */
@@ -214,8 +217,9 @@ export function createFabrikWorkspace(problem: IkProblem): FabrikWorkspace {
     plainError: new Float64Array(1),
     startFrames: [new Float64Array(16 * nJ), new Float64Array(16 * nJ), new Float64Array(16 * nE)],
     plainFrames: [new Float64Array(16 * nJ), new Float64Array(16 * nJ), new Float64Array(16 * nE)],
+    lecture: null,
     trace: {
-      solver: 'fabrik', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, saddle: false,
+      solver: 'fabrik', variant: 'lecture', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, saddle: false, layers: createLayerTrace(),
       fabrik: { forward: new Float64Array(3 * nPoints), backward: new Float64Array(3 * nPoints) },
     },
     saddle: { ws: null, skeleton: null },
@@ -246,6 +250,7 @@ function buildTree(problem: IkProblem, ws: FabrikWorkspace): void {
   ws.childStart[nJ] = c;
   ws.effectorStart[nJ] = e;
   ws.builtGoals = Int32Array.from(problem.goals, (g) => g.effector);
+  ws.lecture = lectureFabrikSupport(problem) === null ? createLectureFabrik(problem) : null;
 }
 
 function ensureTree(problem: IkProblem, ws: FabrikWorkspace): void {
@@ -258,8 +263,25 @@ function ensureTree(problem: IkProblem, ws: FabrikWorkspace): void {
 export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, options: SolverOptions = DEFAULT_OPTIONS): StepTrace {
   const sk = problem.skeleton, ws = workspace;
   ensureTree(problem, ws);
-  if (sk.clampToLimits()) sk.forward();
   const trace = ws.trace;
+  if (!options.fabrikJointFit) {
+    // the lecture's rule on the points (./lecture/fabrik.ts), with the saddle escape if it is on
+    const why = ws.lecture === null ? 'the chain changed' : lectureFabrikSupport(problem);
+    if (why !== null || ws.lecture === null) throw new Error(`FABRIK: ${why}`);
+    lectureFabrikStep(problem, ws.lecture, trace, options);
+    if (options.saddleEscape) {
+      trace.variant = 'enhanced';
+      const from = trace.errorAfter;
+      leaveSaddleAfter(problem, trace, ws.saddle, options);
+      if (trace.saddle) { trace.layers!.saddle = true; trace.layers!.saddleFrom = from; recordPositions(sk, trace.fabrik!.backward); }
+    }
+    return trace;
+  }
+  if (sk.clampToLimits()) sk.forward();
+  trace.variant = 'enhanced';
+  const layers = trace.layers!;
+  resetLayerTrace(layers);
+  layers.jointFit = true;
   recordDistance(problem, trace, false);
   ws.qStart.set(sk.q);
   saveFrames(sk, ws.startFrames);
@@ -278,7 +300,7 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, optio
   backwardPass(problem, ws);
   recordDistance(problem, trace, true);
   // 5. where the two passes are caught in a gap (little or no progress), the effectors' own sweep
-  if (!(trace.errorAfter < (1 - GAP) * trace.errorBefore)) {
+  if (options.fabrikGapSweep && !(trace.errorAfter < (1 - GAP) * trace.errorBefore)) {
     // holdPlain and keepIfCloser written out here, in the hot fabrikStep: called this rarely they
     // stay unoptimised, and unoptimised code allocates a heap number for every double it touches
     // (measured: 2–3 B an iteration on snake100)
@@ -291,12 +313,16 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, optio
       sk.q.set(ws.qPlain);
       restoreFrames(sk, ws.plainFrames);
       trace.errorAfter = plainError;
-    }
+    } else { layers.gapSwept = true; layers.plainError = plainError; }
   }
-  extendStep(problem, ws);
+  if (options.fabrikExtrapolate) extendStep(problem, ws);
   // 6. still no progress: perhaps a saddle, such as the straight chain with its target on its own
   // line, which both passes leave collinear (jacobianCommon.ts leaveSaddleAfter)
-  leaveSaddleAfter(problem, trace, ws.saddle, options);
+  if (options.saddleEscape) {
+    const from = trace.errorAfter;
+    leaveSaddleAfter(problem, trace, ws.saddle, options);
+    if (trace.saddle) { layers.saddle = true; layers.saddleFrom = from; }
+  } else trace.saddle = false;
   recordPositions(sk, trace.fabrik!.backward);
   trace.orientationErrorAfter = maxOrientationError(problem);
   return trace;
@@ -329,14 +355,16 @@ function holdPlain(sk: Skeleton, ws: FabrikWorkspace): void {
   saveFrames(sk, ws.plainFrames);
 }
 
-function keepIfCloser(problem: IkProblem, ws: FabrikWorkspace): void {
+/** Keeps the try if the effectors ended closer than the plain iteration (returns true), else puts the plain one back. */
+function keepIfCloser(problem: IkProblem, ws: FabrikWorkspace): boolean {
   const sk = problem.skeleton, trace = ws.trace;
   recordDistance(problem, trace, true);
-  if (trace.errorAfter < ws.plainError[0]) return;
+  if (trace.errorAfter < ws.plainError[0]) return true;
   // no better: back to the plain iteration, its q and its frames
   sk.q.set(ws.qPlain);
   restoreFrames(sk, ws.plainFrames);
   trace.errorAfter = ws.plainError[0];
+  return false;
 }
 
 /** The skeleton's frames into `to` (joint, link, effector), and back (TypedArray.set: copies, no allocation). */
@@ -366,7 +394,8 @@ function extendStep(problem: IkProblem, ws: FabrikWorkspace): void {
   }
   if (!moved) return;
   sk.forward();
-  keepIfCloser(problem, ws);
+  const plainError = ws.plainError[0];
+  if (keepIfCloser(problem, ws)) { trace.layers!.extrapolated = true; trace.layers!.plainError = plainError; }
 }
 
 
@@ -1022,7 +1051,12 @@ function recordPositions(sk: Skeleton, out: Float64Array): void {
 
 export const fabrikSolver: Solver = {
   name: 'fabrik',
-  options: [],
-  createWorkspace: (problem) => createFabrikWorkspace(problem),
+  options: ['fabrikJointFit', 'fabrikExtrapolate', 'fabrikGapSweep', 'saddleEscape'],
+  createWorkspace: (problem, options) => {
+    // the lecture variant refuses chains it does not apply to (lectureFabrikSupport says why)
+    const why = options.fabrikJointFit ? null : lectureFabrikSupport(problem);
+    if (why !== null) throw new Error(why);
+    return createFabrikWorkspace(problem);
+  },
   step: (problem, workspace, options) => fabrikStep(problem, workspace as FabrikWorkspace, options),
 };

@@ -58,6 +58,7 @@ export function cloneTrace(t: StepTrace): StepTrace {
       singularValues: t.jacobian.singularValues && Float64Array.from(t.jacobian.singularValues),
     },
     fabrik: t.fabrik && { forward: Float64Array.from(t.fabrik.forward), backward: Float64Array.from(t.fabrik.backward) },
+    layers: t.layers && { ...t.layers },
     analytic: t.analytic && cloneAnalyticDetail(t.analytic),
   };
 }

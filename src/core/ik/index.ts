@@ -18,18 +18,9 @@ export const SOLVERS: Readonly<Record<SolverName, Solver>> = {
   fabrik: fabrikSolver,
 };
 
-/** Labels for menus. */
-export const SOLVER_LABELS: Readonly<Record<SolverName, string>> = {
-  analytic: 'Analytic (two-link)',
-  ccd: 'CCD',
-  'jacobian-transpose': 'Jacobian transpose',
-  'pseudo-inverse': 'Pseudo-inverse (SVD)',
-  dls: 'Damped least squares',
-  sdls: 'Selectively damped least squares',
-  fabrik: 'FABRIK',
-};
-
 export * from './types';
 export * from './goals';
 export * from './solve';
 export * from './history';
+export * from './registry';
+export * from './describeLayers';

@@ -36,7 +36,7 @@ import { JointKind, type Skeleton } from '../chain/skeleton';
 import { choleskyFactor, jjt, type SvdWorkspace } from '../math/linalg';
 import { orientationAngle, recordDistance, writeOrientationError } from './goals';
 import { beyondReach, negativeCurvature, newtonStep, newtonStretchOf, retryNewton, type NewtonStretch } from './newtonStretch';
-import type { IkProblem, SolverName, SolverOptions, StepTrace } from './types';
+import { createLayerTrace, resetLayerTrace, stepRadius, type IkProblem, type SolverName, type SolverOptions, type StepTrace } from './types';
 
 /** A StepTrace whose `jacobian` record is always there (a JacobianRecord). */
 export interface JacobianStepTrace extends StepTrace {
@@ -79,6 +79,10 @@ export interface JacobianWorkspace {
   readonly blocked: Uint8Array;
   /** 1 for an angle whose limits span a full turn or more: it wraps around instead of stopping (see wrappingAngles) */
   readonly wraps: Uint8Array;
+  /** all 0: no angle wraps (the limit-wrap layer off) */
+  readonly noWraps: Uint8Array;
+  /** the wrapping angles of this step: `wraps` with the limit-wrap layer on, else `noWraps` */
+  activeWraps: Uint8Array;
   /** J·Jᵀ and a second m×m matrix (a Cholesky factor, or scratch) */
   readonly JJt: Float64Array;
   readonly factor: Float64Array;
@@ -196,7 +200,7 @@ export function createJacobianWorkspace(problem: IkProblem, solver: SolverName, 
   const jacobian = new JacobianRecord(m, n, J, e, dq);
   if (spec.scalar === 'alpha') jacobian.alpha = 0;
   if (spec.scalar === 'lambda') jacobian.lambda = 0;
-  const trace: JacobianStepTrace = { solver, errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, saddle: false, jacobian };
+  const trace: JacobianStepTrace = { solver, variant: 'lecture', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, saddle: false, jacobian, layers: createLayerTrace() };
   const ws: JacobianWorkspace = {
     solver,
     m,
@@ -211,6 +215,8 @@ export function createJacobianWorkspace(problem: IkProblem, solver: SolverName, 
     dq,
     blocked: new Uint8Array(n),
     wraps: wrappingAngles(sk),
+    noWraps: new Uint8Array(n),
+    activeWraps: new Uint8Array(n),
     JJt: take(m * m),
     factor: take(m * m),
     rowScratch: take(m),
@@ -305,6 +311,16 @@ export function applyStepWithinLimits(sk: Skeleton, dq: Float64Array, wraps: Uin
 }
 
 /**
+ * The enhanced variant's set-up of a step, before beginJacobianStep: the trace says 'enhanced' and its
+ * layer record starts empty; the full-turn angles wrap this step only with the limit-wrap layer on.
+ */
+export function beginEnhancedStep(ws: JacobianWorkspace, options: SolverOptions): void {
+  ws.trace.variant = 'enhanced';
+  resetLayerTrace(ws.trace.layers!);
+  ws.activeWraps = options.limitWrap ? ws.wraps : ws.noWraps;
+}
+
+/**
  * Step 1: J and e at the skeleton's current frames (forward() must be current, as after any step or
  * solve()), locked columns zeroed, e's position blocks clamped to options.clampDistance (none when
  * options is null). Sets the trace's
@@ -341,6 +357,7 @@ export function beginJacobianStep(problem: IkProblem, ws: JacobianWorkspace, opt
     // clamp: e ← e · min(1, D / |e|)
     const clamp = dist > clampDistance ? clampDistance / dist : 1;
     ws.goalClamp[g] = clamp;
+    if (clamp < 1 && dist > ws.trace.layers!.clampedFrom) { ws.trace.layers!.clampedFrom = dist; ws.trace.layers!.clampedTo = clampDistance; }
     const wp = goal.positionWeight;
     e[r0] = wp * clamp * ex; e[r0 + 1] = wp * clamp * ey; e[r0 + 2] = wp * clamp * ez;
     scaleRows(J, r0, 3, n, wp);
@@ -429,7 +446,8 @@ export function zeroColumn(J: Float64Array, rows: number, n: number, v: number):
 export function blockLimitPushers(problem: IkProblem, ws: JacobianWorkspace): number {
   const sk = problem.skeleton;
   const { q, lower, upper } = sk;
-  const { dq, blocked, wraps, J, m, n } = ws;
+  const { dq, blocked, J, m, n } = ws;
+  const wraps = ws.activeWraps;
   let count = 0;
   for (let i = 0; i < sk.jointCount; i++) {
     if (sk.kind[i] === JointKind.Spherical) continue;
@@ -454,10 +472,16 @@ export type StepDirection<W extends JacobianWorkspace = JacobianWorkspace> = (pr
  * column is zeroed and Δθ recomputed, at most LIMIT_PASSES more times (blockLimitPushers).
  */
 export function jacobianDirection<W extends JacobianWorkspace>(problem: IkProblem, ws: W, options: SolverOptions, direction: StepDirection<W>): void {
-  const stretch = beyondReach(problem, ws);
+  // the Newton-stretch layer: one goal beyond reach
+  const stretch = options.newtonStretch && beyondReach(problem, ws);
+  const layers = ws.trace.layers!;
   for (let pass = 0; ; pass++) {
     if (!(stretch && newtonStep(problem, ws, options))) direction(problem, ws, options);
-    if (pass >= LIMIT_PASSES || blockLimitPushers(problem, ws) === 0) break;
+    // the limit-blocking layer
+    if (!options.limitBlocking || pass >= LIMIT_PASSES) break;
+    const blocked = blockLimitPushers(problem, ws);
+    if (blocked === 0) break;
+    layers.blocked += blocked;
   }
 }
 
@@ -541,11 +565,15 @@ export function finishJacobianStep(
 ): JacobianStepTrace {
   const sk = problem.skeleton;
   const dq = ws.dq;
+  const layers = ws.trace.layers!;
+  // the step-clamp layer (maxStep = Infinity: off)
   clampFactor[0] = options.maxStep;
   clampLargestChangeIn(dq, clampFactor);
   let scale = clampFactor[0];
-  // Nothing to do: every goal is met to rounding (|e| ≤ 1e-14·L), where no step can lower the error.
-  const floor = ROUNDING_FLOOR * ws.reach;
+  layers.stepScale = scale;
+  // Nothing to do: every goal is met exactly or, with the line search (which could not lower the error
+  // any further), to rounding (|e| ≤ 1e-14·L).
+  const floor = options.lineSearch ? ROUNDING_FLOOR * ws.reach : 0;
   if (ws.meritBefore <= 0.5 * floor * floor) {
     dq.fill(0);
     merit(problem, ws);
@@ -554,13 +582,17 @@ export function finishJacobianStep(
   }
   ws.qBefore.set(sk.q);
   const retryStep = ws.newton !== null && ws.newton.taken ? retryNewton : retry;
-  let taken = false; // a step that lowered the merit is applied
-  if (scale !== 0 && !isZero(dq)) {
+  const tries = options.lineSearch || check !== null; // the line-search layer, or obstacle avoidance's check
+  let taken = false; // a step (that lowered the merit, with the line search) is applied
+  const moves = scale !== 0 && !isZero(dq);
+  if (moves) {
     for (let k = 1; ; k++) {
-      applyStepWithinLimits(sk, dq, ws.wraps);
+      applyStepWithinLimits(sk, dq, ws.activeWraps);
       sk.forward();
       merit(problem, ws);
-      if (ws.meritAfter < ws.meritBefore && (check === null || check(problem, ws))) { taken = true; break; }
+      if (!tries || ((!options.lineSearch || ws.meritAfter < ws.meritBefore) && (check === null || check(problem, ws)))) { taken = true; break; }
+      if (k === 1) layers.firstError = ws.trace.errorAfter;
+      layers.rejected = k;
       sk.q.set(ws.qBefore);
       if (k > BACKTRACKS) break;
       scale *= retryStep(problem, ws, options, k);
@@ -569,14 +601,20 @@ export function finishJacobianStep(
       scale *= clampFactor[0];
     }
   }
-  if (taken && ws.meritBefore - ws.meritAfter > SADDLE_PROGRESS * ws.meritBefore) {
+  if (taken && (!options.saddleEscape || ws.meritBefore - ws.meritAfter > SADDLE_PROGRESS * ws.meritBefore)) {
     ws.trace.jacobian.stepScale = scale;
     return completeTrace(ws);
   }
   // (almost) no progress: perhaps a saddle, such as the straight start with the target behind it
-  if (check === null && escapeSaddle(problem, ws, options, taken)) return completeTrace(ws);
+  const ordinary = taken ? ws.trace.errorAfter : ws.trace.errorBefore;
+  if (options.saddleEscape && check === null && escapeSaddle(problem, ws, options, taken)) {
+    layers.saddle = true;
+    layers.saddleFrom = ordinary;
+    return completeTrace(ws);
+  }
   if (!taken) {
     // no retry helped: stay where we are (solve() then sees a stall)
+    if (moves) layers.dropped = true;
     dq.fill(0);
     scale = 0;
     sk.forward();
@@ -638,6 +676,7 @@ export function leaveSaddleAfter(problem: IkProblem, trace: StepTrace, scratch: 
 export function leaveSaddle(problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions): boolean {
   // one position goal, no spherical joint on its path, no obstacles (the turn does not look at them)
   if (ws.newton === null || problem.obstacles.length > 0) return false;
+  ws.activeWraps = options.limitWrap ? ws.wraps : ws.noWraps;
   beginJacobianStep(problem, ws, null);
   const floor = ROUNDING_FLOOR * ws.reach;
   if (ws.meritBefore <= 0.5 * floor * floor) return false;
@@ -740,13 +779,13 @@ function saddleDirection(problem: IkProblem, ws: JacobianWorkspace, options: Sol
   // goal, H's eigenvector of its most negative eigenvalue (./newtonStretch.ts negativeCurvature)
   const dir = ws.escape;
   let found = false;
-  let turn = options.maxStep;
+  let turn = stepRadius(options);
   if (best >= 0 && bestCurvature < -1e-9 * ws.reach * ws.reach) {
     dir.fill(0);
     dir[best] = 1;
     found = true;
     // turn toward the side with room first (a variable on its upper limit turns down)
-    if (!ws.wraps[best] && sk.q[best] + 0.5 * turn > sk.upper[best]) turn = -turn;
+    if (!ws.activeWraps[best] && sk.q[best] + 0.5 * turn > sk.upper[best]) turn = -turn;
   } else if (ws.newton !== null && negativeCurvature(problem, ws, dir)) {
     found = true;
     // downhill first, if the gradient Jᵀe tells (dir·Jᵀe < 0: turn the other way)
@@ -781,7 +820,7 @@ function turnOutOfSaddle(problem: IkProblem, ws: JacobianWorkspace): boolean {
     let t = turn;
     for (let k = 0; k <= BACKTRACKS; k++, t *= 0.5) {
       for (let v = 0; v < n; v++) dq[v] = t * dir[v];
-      applyStepWithinLimits(sk, dq, ws.wraps);
+      applyStepWithinLimits(sk, dq, ws.activeWraps);
       sk.forward();
       merit(problem, ws);
       if (ws.meritAfter < saddleTurn[1]) {
@@ -813,6 +852,8 @@ function completeTrace(ws: JacobianWorkspace): JacobianStepTrace {
   const newton = ws.newton !== null && ws.newton.taken;
   t.jacobian.newton = newton;
   t.jacobian.mu = newton ? (ws.newton as NewtonStretch).scalars[1] : 0;
+  t.layers!.newton = newton;
+  t.layers!.newtonMu = t.jacobian.mu;
   return t;
 }
 

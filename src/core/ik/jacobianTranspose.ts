@@ -26,8 +26,12 @@
  * One iteration: one Jacobian, two products (Jᵀe, then J(Jᵀe) for α), one forward kinematics (out of
  * reach: the O(n) Newton elimination instead of α).
  */
-import { jjt, mulJ, mulJt } from '../math/linalg';
+import { jjt } from '../math/linalg';
+import { lectureJacobianStep } from './lecture/jacobianStep';
+import { lectureTranspose } from './lecture/transpose';
+import { lectureStep } from './registry';
 import {
+  beginEnhancedStep,
   beginJacobianStep,
   createJacobianWorkspace,
   finishJacobianStep,
@@ -38,47 +42,25 @@ import {
 } from './jacobianCommon';
 import type { IkProblem, Solver, SolverOptions } from './types';
 
-/**
- * Buss's optimal step length α = ⟨e, JJᵀe⟩ / ⟨JJᵀe, JJᵀe⟩ for g = Jᵀe already computed: writes
- * JJᵀe = J g into `jjte` (length m) and returns α (0 when JJᵀe = 0).
- */
-export function optimalAlpha(J: Float64Array, e: Float64Array, g: Float64Array, m: number, n: number, jjte: Float64Array): number {
-  writeOptimalAlpha(J, e, g, m, n, jjte);
-  return alphaBox[0];
-}
-
-/** optimalAlpha's α, left here by writeOptimalAlpha (V8 boxes a double returned by a function it does not inline). */
-const alphaBox = new Float64Array(1);
-
-function writeOptimalAlpha(J: Float64Array, e: Float64Array, g: Float64Array, m: number, n: number, jjte: Float64Array): void {
-  mulJ(jjte, J, g, m, n); // JJᵀe = J (Jᵀe)
-  let num = 0, den = 0;
-  for (let i = 0; i < m; i++) {
-    num += e[i] * jjte[i]; // ⟨e, JJᵀe⟩ = |Jᵀe|² ≥ 0
-    den += jjte[i] * jjte[i]; // ⟨JJᵀe, JJᵀe⟩
-  }
-  alphaBox[0] = den > 0 ? num / den : 0;
-}
-
-/** Δθ = α Jᵀe into ws.dq, α into the trace. */
+/** Δθ = α Jᵀe into ws.dq (the lecture's rule, ./lecture/transpose.ts), α into the trace. */
 function transposeDirection(_problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions): void {
-  const { J, e, dq, m, n } = ws;
-  mulJt(dq, J, e, m, n); // Jᵀe
-  if (options.alphaMode === 'fixed') alphaBox[0] = options.alpha;
-  else writeOptimalAlpha(J, e, dq, m, n, ws.rowScratch);
-  const alpha = alphaBox[0];
-  for (let v = 0; v < n; v++) dq[v] *= alpha;
-  ws.trace.jacobian.alpha = alpha;
+  lectureTranspose(ws, options);
 }
 
 export const jacobianTransposeSolver: Solver = {
   name: 'jacobian-transpose',
-  options: ['alphaMode', 'alpha', 'maxStep', 'clampDistance'],
+  options: ['alphaMode', 'alpha', 'lineSearch', 'newtonStretch', 'saddleEscape', 'limitBlocking', 'limitWrap', 'maxStep', 'clampDistance'],
   createWorkspace(problem: IkProblem): JacobianWorkspace {
     return createJacobianWorkspace(problem, 'jacobian-transpose', { svd: false, scalar: 'alpha' });
   },
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as JacobianWorkspace;
+    if (lectureStep('jacobian-transpose', options)) {
+      lectureJacobianStep(problem, ws, options, lectureTranspose);
+      setManipulabilityFromGram(ws, jjt(ws.JJt, ws.J, ws.m, ws.n), ws.factor);
+      return ws.trace;
+    }
+    beginEnhancedStep(ws, options);
     beginJacobianStep(problem, ws, options);
     // α Jᵀe, or out of reach the Newton step (then α = 0); limit passes (jacobianCommon.ts)
     jacobianDirection(problem, ws, options, transposeDirection);

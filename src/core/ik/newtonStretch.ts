@@ -59,7 +59,7 @@
 import { JointKind, VariableUnit } from '../chain/skeleton';
 import { mulJt } from '../math/linalg';
 import type { JacobianWorkspace } from './jacobianCommon';
-import type { IkProblem, SolverOptions } from './types';
+import { stepRadius, type IkProblem, type SolverOptions } from './types';
 
 /**
  * What a Newton step needs for one position goal (built once per problem when it applies, see
@@ -153,7 +153,8 @@ export function newtonStep(problem: IkProblem, ws: JacobianWorkspace, options: S
   mulJt(g, ws.J, ws.e, ws.m, ws.n); // Jᵀe
   let gg = 0;
   for (let v = 0; v < ws.n; v++) gg += g[v] * g[v];
-  path.scalars[0] = Math.sqrt(Math.sqrt(gg) / options.maxStep); // √μ
+  const radius = stepRadius(options);
+  path.scalars[0] = Math.sqrt(Math.sqrt(gg) / radius); // √μ
   // Where H ⪰ 0, |Δθ| ≤ ‖Jᵀe‖/μ = maxStep. Where H curves down (far from stretched; the straight
   // start is a saddle), H + μI may not be positive definite, or Δθ may be far longer: the first step
   // from the straight start bent a 1000-joint snake by 170 rad in all (a coil that 100 iterations
@@ -163,7 +164,7 @@ export function newtonStep(problem: IkProblem, ws: JacobianWorkspace, options: S
   // (the trust region of that radius; ibid. §4.3: its solution is (H + μI)Δθ = Jᵀe with μ ≥ 0 and
   // H + μI positive semi-definite).
   // (H's generators and the right side are set up once; each μ is one more elimination)
-  const radius2 = options.maxStep * options.maxStep;
+  const radius2 = radius * radius;
   let solved = newtonDirection(problem, ws);
   for (let k = 0; k < MAX_SHIFTS; k++) {
     if (solved) {

@@ -32,7 +32,11 @@
  * forward kinematics.
  */
 import { pseudoInverseApplyIn, svd, type SvdWorkspace } from '../math/linalg';
+import { lectureJacobianStep } from './lecture/jacobianStep';
+import { lecturePseudoInverse } from './lecture/pseudoInverse';
+import { lectureStep } from './registry';
 import {
+  beginEnhancedStep,
   beginJacobianStep,
   createJacobianWorkspace,
   finishJacobianStep,
@@ -55,12 +59,19 @@ function pseudoInverseDirection(_problem: IkProblem, ws: JacobianWorkspace, opti
 
 export const pseudoInverseSolver: Solver = {
   name: 'pseudo-inverse',
-  options: ['cutoff', 'maxStep'],
+  options: ['cutoff', 'lineSearch', 'newtonStretch', 'saddleEscape', 'limitBlocking', 'limitWrap', 'maxStep'],
   createWorkspace(problem: IkProblem): JacobianWorkspace {
     return createJacobianWorkspace(problem, 'pseudo-inverse', { svd: true, scalar: 'none' });
   },
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as JacobianWorkspace;
+    if (lectureStep('pseudo-inverse', options)) {
+      lectureJacobianStep(problem, ws, options, lecturePseudoInverse);
+      if (ws.errorNorm === 0) svd(ws.J, ws.m, ws.n, ws.svd as SvdWorkspace); // (no step: the trace's σ still)
+      setManipulabilityFromSigma(ws, ws.sigma as Float64Array);
+      return ws.trace;
+    }
+    beginEnhancedStep(ws, options);
     beginJacobianStep(problem, ws, null);
     // J†e, or out of reach the Newton step; limit passes (jacobianCommon.ts)
     jacobianDirection(problem, ws, options, pseudoInverseDirection);

@@ -49,7 +49,11 @@
  * One iteration: one Jacobian, one SVD (../math/linalg.ts), the norms ‖Jₗ,ⱼ‖, one forward kinematics.
  */
 import { svd, type SvdWorkspace } from '../math/linalg';
+import { lectureSdls, type SdlsWorkspace } from './lecture/sdls';
+import { lectureJacobianStep } from './lecture/jacobianStep';
+import { lectureStep } from './registry';
 import {
+  beginEnhancedStep,
   beginJacobianStep,
   createJacobianWorkspace,
   finishJacobianStep,
@@ -60,100 +64,26 @@ import {
 } from './jacobianCommon';
 import type { IkProblem, Solver, SolverOptions } from './types';
 
-/** Singular values at or below this fraction of σ_max are skipped (their 1/σ is meaningless). */
-const SIGMA_FLOOR = 1e-12;
-
-export interface SdlsWorkspace extends JacobianWorkspace {
-  /** ρⱼ of the orientation blocks (ws.colScratch holds those of the position blocks) */
-  readonly rhoAngle: Float64Array;
-}
-
-/** ‖rows row…row+2 of column j‖ of the m×n row-major J (one 3-row block of one column). */
-function blockNorm(J: Float64Array, n: number, row: number, j: number): number {
-  const a = J[row * n + j], b = J[(row + 1) * n + j], c = J[(row + 2) * n + j];
-  return Math.sqrt(a * a + b * b + c * c);
-}
-
-/** min(1, N/M), and 1 where M ≤ N (also 0/0: no motion of this kind at all). */
-function ratio(N: number, M: number): number {
-  return M > N ? N / M : 1;
-}
-
-/**
- * Δθ by SDLS into ws.dq, with γ_max = options.gammaMax. ws.colScratch and ws.rhoAngle receive ρⱼ
- * of the position and of the orientation blocks.
- */
-function sdlsDirection(problem: IkProblem, ws: SdlsWorkspace, options: SolverOptions): void {
-  const { J, e, dq, m, n, goalRow, goalRows } = ws;
-  const gammaMax = options.gammaMax;
-  const res = svd(J, m, n, ws.svd as SvdWorkspace);
-  const { U, V, sigma, r } = res;
-  const goals = problem.goals.length;
-  // ρⱼ = Σₗ ‖Jₗ,ⱼ‖ over column j's position blocks (metres) and, apart, its orientation blocks (radians)
-  const rho = ws.colScratch, rhoAngle = ws.rhoAngle;
-  for (let j = 0; j < n; j++) {
-    let p = 0, o = 0;
-    for (let g = 0; g < goals; g++) {
-      p += blockNorm(J, n, goalRow[g], j);
-      if (goalRows[g] === 6) o += blockNorm(J, n, goalRow[g] + 3, j);
-    }
-    rho[j] = p;
-    rhoAngle[j] = o;
-  }
-  dq.fill(0);
-  const floor = SIGMA_FLOOR * (r > 0 ? sigma[0] : 0);
-  for (let i = 0; i < r; i++) {
-    const s = sigma[i];
-    if (!(s > floor)) continue;
-    // αᵢ = uᵢᵀ e; Nᵢ = Σₗ ‖uᵢ,ₗ‖ and the share wᵢ = Σ uᵢ,ₖ² of uᵢ in the rows, for each kind of block
-    let alpha = 0;
-    for (let k = 0; k < m; k++) alpha += U[k * r + i] * e[k];
-    let N = 0, NAngle = 0, wAngle = 0;
-    for (let g = 0; g < goals; g++) {
-      N += blockNorm(U, r, goalRow[g], i);
-      if (goalRows[g] === 6) {
-        const norm = blockNorm(U, r, goalRow[g] + 3, i);
-        NAngle += norm;
-        wAngle += norm * norm;
-      }
-    }
-    // Mᵢ = σᵢ⁻¹ Σⱼ |vⱼ,ᵢ| ρⱼ for each kind, and the largest |vⱼ,ᵢ| for the clamp below
-    let M = 0, MAngle = 0;
-    let vMax = 0;
-    for (let j = 0; j < n; j++) {
-      const v = Math.abs(V[j * r + i]);
-      M += v * rho[j];
-      MAngle += v * rhoAngle[j];
-      if (v > vMax) vMax = v;
-    }
-    M /= s;
-    MAngle /= s;
-    // γᵢ = min(1, Nᵢ/Mᵢ) · γ_max, lengths against lengths and angles against angles (see the header)
-    const gamma = ((1 - wAngle) * ratio(N, M) + wAngle * ratio(NAngle, MAngle)) * gammaMax;
-    // φᵢ = ClampMaxAbs(σᵢ⁻¹ αᵢ vᵢ, γᵢ): the pseudo-inverse term, scaled down if it moves a joint by more than γᵢ
-    let scale = alpha / s;
-    const biggest = Math.abs(scale) * vMax;
-    if (biggest > gamma) scale *= gamma / biggest;
-    for (let j = 0; j < n; j++) dq[j] += scale * V[j * r + i];
-  }
-  // Δθ = ClampMaxAbs(Σ φᵢ, γ_max)
-  let biggest = 0;
-  for (let j = 0; j < n; j++) biggest = Math.max(biggest, Math.abs(dq[j]));
-  if (biggest > gammaMax) {
-    const k = gammaMax / biggest;
-    for (let j = 0; j < n; j++) dq[j] *= k;
-  }
-}
+/** SDLS's Δθ (the paper's, ./lecture/sdls.ts), as the enhanced loop calls a method. */
+const sdlsDirection = (_problem: IkProblem, ws: SdlsWorkspace, options: SolverOptions): void => lectureSdls(ws, options);
+const sdlsDelta = (ws: JacobianWorkspace, options: SolverOptions): void => lectureSdls(ws as SdlsWorkspace, options);
 
 export const sdlsSolver: Solver = {
   name: 'sdls',
-  options: ['gammaMax', 'maxStep', 'clampDistance'],
+  options: ['gammaMax', 'lineSearch', 'newtonStretch', 'saddleEscape', 'limitBlocking', 'limitWrap', 'maxStep', 'clampDistance'],
   createWorkspace(problem: IkProblem): SdlsWorkspace {
     const ws = createJacobianWorkspace(problem, 'sdls', { svd: true, scalar: 'none' });
     return Object.assign(ws, { rhoAngle: new Float64Array(ws.n) });
   },
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as SdlsWorkspace;
+    if (lectureStep('sdls', options)) {
+      lectureJacobianStep(problem, ws, options, sdlsDelta);
+      if (ws.errorNorm === 0) svd(ws.J, ws.m, ws.n, ws.svd as SvdWorkspace); // (no step: the trace's σ still)
+      setManipulabilityFromSigma(ws, ws.sigma as Float64Array);
+      return ws.trace;
+    }
+    beginEnhancedStep(ws, options);
     beginJacobianStep(problem, ws, options);
     // SDLS, or out of reach the Newton step; limit passes (jacobianCommon.ts)
     jacobianDirection(problem, ws, options, sdlsDirection);

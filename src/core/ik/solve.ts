@@ -4,6 +4,7 @@
  */
 import type { IkProblem, Solver, SolverOptions, SolveStatus, StepTrace } from './types';
 import { DEFAULT_OPTIONS } from './types';
+import { mapLegacyOptions, presetOptions } from './registry';
 import { hasPoseGoals, maxOrientationError, maxPositionError } from './goals';
 import { JointKind } from '../chain/skeleton';
 
@@ -30,11 +31,20 @@ export interface SolveHooks {
 /** The option objects made by withDefaults: complete, so solve() can use them as they are. */
 const complete = new WeakSet<object>([DEFAULT_OPTIONS]);
 
-/** The options with every missing one taken from DEFAULT_OPTIONS (a new object). */
+/**
+ * The complete options (a new object): the variant's preset (./registry.ts; 'lecture' unless
+ * `variant: 'enhanced'` is given), then every option given explicitly over it (undefined ones are
+ * skipped), with today's renamed options mapped (registry.ts mapLegacyOptions).
+ */
 export function withDefaults(options: Partial<SolverOptions> = {}): SolverOptions {
-  const full = { ...DEFAULT_OPTIONS, ...options };
+  const given = mapLegacyOptions(options as Record<string, unknown>) as Partial<SolverOptions>;
+  const full = presetOptions(given.variant === 'enhanced' ? 'enhanced' : 'lecture') as unknown as Record<string, unknown>;
+  for (const key in given) {
+    const value = (given as Record<string, unknown>)[key];
+    if (value !== undefined && key !== 'variant') full[key] = value;
+  }
   complete.add(full);
-  return full;
+  return full as unknown as SolverOptions;
 }
 
 /**

@@ -36,8 +36,20 @@ export interface IkProblem {
   locked: Uint8Array;
 }
 
-/** Every option of every solver, with defaults in DEFAULT_OPTIONS; each solver lists which it reads. */
+/**
+ * Which preset the layers come from (./registry.ts): 'lecture' is exactly the update on the slide, or
+ * in the paper the slide cites, with nothing added; 'enhanced' switches every improvement (layer) on.
+ */
+export type Variant = 'lecture' | 'enhanced';
+
+/**
+ * Every option of every solver. Defaults: DEFAULT_OPTIONS (the lecture variant); the enhanced
+ * variant's preset is in ./registry.ts, which also says which solver reads which option, its unit and
+ * range, and which options are layers.
+ */
 export interface SolverOptions {
+  /** the preset of the layers; explicit layer options override it */
+  variant: Variant;
   /** iteration cap of solve() */
   maxIterations: number;
   /** convergence: every goal within this distance, metres */
@@ -47,63 +59,103 @@ export interface SolverOptions {
   /** stall: this many iterations in a row with relative improvement below stallThreshold */
   stallIterations: number;
   stallThreshold: number;
-  /** random restarts for pose goals (solve() only): extra starts within limits, spread out (best-candidate sampling, solve.ts RestartPoints) */
-  restarts: number;
   /** seed of the restarts' random numbers (deterministic) */
   seed: number;
-  /** CCD: maximum turn per joint per step, radians (the lecture's "damping"); Infinity = none */
+  /** CCD: maximum turn per joint per update, radians (the lecture's "damping"); Infinity = none */
   damping: number;
-  /** CCD: factor on each joint's turn (the lecture's "overshooting"); 1 = none */
+  /** CCD: factor on each joint's change (the lecture's "overshooting"); 1 = none */
   overshoot: number;
-  /**
-   * CCD: each hinge turns so that the effector ends closest after the next joint's (its parent's) turn
-   * too, a one-joint look-ahead (./ccd.ts). Absent: on for chains of up to 32 variables (ccd.ts,
-   * LOOKAHEAD_MAX_VARIABLES); true: always; false: the lecture's plain rule. With one goal beyond
-   * reach, CCD sweeps root to tip instead (not with false).
-   */
-  ccdLookahead?: boolean;
   /** Jacobian transpose: 'optimal' uses Buss's α = ⟨e, JJᵀe⟩/⟨JJᵀe, JJᵀe⟩; 'fixed' uses `alpha` */
   alphaMode: 'optimal' | 'fixed';
   alpha: number;
-  /** Jacobian methods: clamp on the largest joint change per iteration, radians (or metres) */
-  maxStep: number;
-  /** pseudo-inverse: singular values below cutoff·σ_max are treated as zero (Buss: 0.01) */
+  /** pseudo-inverse: singular values σ ≤ cutoff·σ_max are treated as zero (Buss: 0.01) */
   cutoff: number;
-  /** damped least squares: the damping factor (see dls.ts: λ = lambda·|e| in the adaptive mode, lambda·reach when fixed) */
+  /** damped least squares: the damping λ of Δθ = Jᵀ(JJᵀ + λ²I)⁻¹e, metres on position rows (radians on orientation rows) */
   lambda: number;
-  /**
-   * damped least squares: how `lambda` sets the damping (./dls.ts). Absent means 'adaptive'.
-   * 'fixed': λ·L throughout, L the chain's reach in metres (Buss's constant damping, relative to the
-   * chain's size); 'adaptive': λ·|e|, |e| the current error's length (Chan & Lawrence's error-damped
-   * pseudo-inverse: strong far away, vanishing at the solution, so the last digits come quickly).
-   */
-  dampingMode?: 'adaptive' | 'fixed';
-  /** DLS/SDLS/transpose: clamp on the error vector's length per iteration (Buss's target clamping), metres; Infinity = none */
-  clampDistance: number;
   /** SDLS: the largest joint change γ_max, radians (Buss & Kim: π/4) */
   gammaMax: number;
-  /** analytic two-link: which elbow solution, +1 or −1 */
+  /** analytic two-link: which elbow solution, +1 (θ₂ ≥ 0) or −1 */
   elbow: 1 | -1;
+
+  // ── Layers: each improvement beyond the lecture's update, off in the lecture variant (./registry.ts LAYERS)
+  /** restarts (solve() only): extra starts within limits, spread out (./layers/restarts.ts); 0 = off */
+  restarts: number;
+  /** CCD: each hinge turns counting on a later joint's best turn (./layers/ccdLookahead.ts) */
+  ccdLookahead: boolean;
+  /** CCD look-ahead: only on chains of at most this many variables (Infinity: any chain) */
+  lookaheadMaxVariables: number;
+  /** CCD: one goal beyond reach: sweep root to tip, which keeps a straight chain straight (./ccd.ts) */
+  ccdReverseSweep: boolean;
+  /** full-turn angles wrap by ±2π at their limits instead of stopping; CCD also stops at the better end of its range */
+  limitWrap: boolean;
+  /** after an iteration that made no progress, turn along a direction of negative curvature (./layers/saddleEscape.ts) */
+  saddleEscape: boolean;
+  /** keep the links out of obstacle spheres (CCD: cut turns back; DLS: a null-space task and a check) */
+  obstacleAvoidance: boolean;
+  /** Jacobian methods: a step that does not lower the error is retried shorter (DLS: more damped), else dropped */
+  lineSearch: boolean;
+  /** Jacobian methods: one goal beyond reach: a regularized Newton step on ½|e|² (./newtonStretch.ts) */
+  newtonStretch: boolean;
+  /** Jacobian methods: a joint on a limit that Δθ pushes further out is left out of J, and Δθ recomputed */
+  limitBlocking: boolean;
+  /** DLS: λ = adaptiveDamping·|e| instead of the constant `lambda` (Chan & Lawrence's error damping); 0 = off */
+  adaptiveDamping: number;
+  /** Jacobian methods: the largest joint change per iteration, radians (or metres); Infinity = off */
+  maxStep: number;
+  /** Jacobian methods (not the pseudo-inverse): each goal's position error clamped to this length, metres (Buss's target clamping); Infinity = off */
+  clampDistance: number;
+  /** FABRIK: both passes move the real joints (hinges), and the backward pass fits each rigid subtree (./fabrik.ts) */
+  fabrikJointFit: boolean;
+  /** FABRIK (with the joint fit): where an iteration crawls, try its change of q taken four times */
+  fabrikExtrapolate: boolean;
+  /** FABRIK (with the joint fit): where the passes are caught in a gap, a backward sweep of the effectors alone */
+  fabrikGapSweep: boolean;
 }
 
+/**
+ * The enhanced variant's largest joint change per iteration (radians or metres): the step clamp's
+ * value, and the trust radius of the Newton stretch and the saddle escape's turn when the step clamp is off.
+ */
+export const STEP_RADIUS = 0.5;
+
+/** The radius the Newton stretch and the saddle escape use: the step clamp's maxStep, or STEP_RADIUS when it is off. */
+export function stepRadius(options: SolverOptions): number {
+  return options.maxStep < Infinity ? options.maxStep : STEP_RADIUS;
+}
+
+/** The lecture variant's options: every layer off. */
 export const DEFAULT_OPTIONS: Readonly<SolverOptions> = {
+  variant: 'lecture',
   maxIterations: 100,
   tolerance: 1e-3,
   orientationTolerance: 1e-3,
   stallIterations: 10,
   stallThreshold: 1e-9,
-  restarts: 0,
   seed: 1,
   damping: Infinity,
   overshoot: 1,
   alphaMode: 'optimal',
   alpha: 0.1,
-  maxStep: 0.5,
   cutoff: 0.01,
-  lambda: 0.3,
-  clampDistance: Infinity,
+  lambda: 0.1,
   gammaMax: Math.PI / 4,
   elbow: 1,
+  restarts: 0,
+  ccdLookahead: false,
+  lookaheadMaxVariables: 32,
+  ccdReverseSweep: false,
+  limitWrap: false,
+  saddleEscape: false,
+  obstacleAvoidance: false,
+  lineSearch: false,
+  newtonStretch: false,
+  limitBlocking: false,
+  adaptiveDamping: 0,
+  maxStep: Infinity,
+  clampDistance: Infinity,
+  fabrikJointFit: false,
+  fabrikExtrapolate: false,
+  fabrikGapSweep: false,
 };
 
 /** One CCD joint update (lecture: "Cyclic Coordinate Descent"; Lander 1998). */
@@ -126,6 +178,68 @@ export interface CcdSubstep {
   clampedByObstacle?: boolean;
 }
 
+/**
+ * What the layers did in one iteration (./registry.ts LAYERS), as numbers, so that a step allocates
+ * nothing; describeLayers (./describeLayers.ts) turns them into sentences for the page and the lessons.
+ * Every field is zero (false) when no layer acted, as in the lecture variant. Reset by every step.
+ */
+export interface LayerTrace {
+  /** CCD look-ahead: joint updates that counted on a later joint's turn */
+  lookaheadUpdates: number;
+  /** CCD look-ahead: its sweep did not lower the error and was redone with the plain rule */
+  lookaheadDropped: boolean;
+  /** CCD root-to-tip sweep: this sweep ran from the root to the tip (one goal beyond reach) */
+  reverseSweep: boolean;
+  /** limit wrap: changes brought back into the limits by a whole turn (±2π) */
+  wrapped: number;
+  /** limit wrap (CCD): turns that stopped at the better end of the allowed range instead of the nearer one */
+  betterEnd: number;
+  /** obstacle avoidance: CCD updates cut back; DLS link–sphere pairs inside the margin */
+  obstacleCuts: number;
+  /** line search: tries rejected before the step was taken or dropped (halvings; DLS: raises of λ) */
+  rejected: number;
+  /** line search: the largest error after the first, rejected, try (metres) */
+  firstError: number;
+  /** line search: no try lowered the error and the step was dropped */
+  dropped: boolean;
+  /** Newton stretch: Δθ was the Newton step (H + μI)Δθ = Jᵀe, with this μ */
+  newton: boolean;
+  newtonMu: number;
+  /** saddle escape: the chain was turned along negative curvature; the error the ordinary step had left */
+  saddle: boolean;
+  saddleFrom: number;
+  /** limit blocking: variables left out of J because Δθ pushed them further past a limit */
+  blocked: number;
+  /** step clamp: the factor Δθ was scaled by so that no variable changes by more than maxStep (1 = none) */
+  stepScale: number;
+  /** target clamp: the largest position error before clamping and its clamped length, metres (0, 0 = none) */
+  clampedFrom: number;
+  clampedTo: number;
+  /** adaptive damping: the λ it set (metres; 0 = the layer is off) */
+  adaptiveLambda: number;
+  /** FABRIK joint fit: the iteration used the joint-constrained passes */
+  jointFit: boolean;
+  /** FABRIK extrapolation / gap sweep: the longer step or the effectors' sweep was kept; the error the plain iteration left */
+  extrapolated: boolean;
+  gapSwept: boolean;
+  plainError: number;
+}
+
+export function createLayerTrace(): LayerTrace {
+  return {
+    lookaheadUpdates: 0, lookaheadDropped: false, reverseSweep: false, wrapped: 0, betterEnd: 0, obstacleCuts: 0,
+    rejected: 0, firstError: 0, dropped: false, newton: false, newtonMu: 0, saddle: false, saddleFrom: 0, blocked: 0,
+    stepScale: 1, clampedFrom: 0, clampedTo: 0, adaptiveLambda: 0, jointFit: false, extrapolated: false, gapSwept: false, plainError: 0,
+  };
+}
+
+/** Every field back to "did nothing". */
+export function resetLayerTrace(t: LayerTrace): void {
+  t.lookaheadUpdates = 0; t.lookaheadDropped = false; t.reverseSweep = false; t.wrapped = 0; t.betterEnd = 0; t.obstacleCuts = 0;
+  t.rejected = 0; t.firstError = 0; t.dropped = false; t.newton = false; t.newtonMu = 0; t.saddle = false; t.saddleFrom = 0; t.blocked = 0;
+  t.stepScale = 1; t.clampedFrom = 0; t.clampedTo = 0; t.adaptiveLambda = 0; t.jointFit = false; t.extrapolated = false; t.gapSwept = false; t.plainError = 0;
+}
+
 /** What one iteration did. Arrays are owned by the solver's workspace unless copied. */
 export interface StepTrace {
   solver: SolverName;
@@ -134,6 +248,10 @@ export interface StepTrace {
   errorAfter: number;
   /** largest orientation error after the step, radians (0 for position goals) */
   orientationErrorAfter: number;
+  /** the variant that ran: 'lecture' when every layer was off (the lecture file's rule), else 'enhanced' */
+  variant?: Variant;
+  /** what each layer did (iterative solvers; all zero in the lecture variant) */
+  layers?: LayerTrace;
   /** CCD: one sub-step per joint update, in the order applied (tip to root) */
   substeps?: CcdSubstep[];
   /** Jacobian methods: J (m×n row-major), e (m), Δθ (n), and the step's scalars */

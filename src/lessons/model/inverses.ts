@@ -6,7 +6,7 @@
  * No DOM. Allocates (these are for display, once per redraw, not for a solver's inner loop).
  */
 import { addScaledIdentity, choleskySolve, createSvdWorkspace, jjt, luSolve, matTransposeMul, mulJt, pseudoInverseApply, svd, type SvdWorkspace } from '../../core/math/linalg';
-import { optimalAlpha } from '../../core/ik/jacobianTranspose';
+import { transposeDelta } from '../../core/ik/lecture/transpose';
 
 export function svdOf(J: Float64Array, m: number, n: number): SvdWorkspace {
   const ws = createSvdWorkspace(m, n);
@@ -16,9 +16,8 @@ export function svdOf(J: Float64Array, m: number, n: number): SvdWorkspace {
 
 /** Jacobian transpose with Buss's optimal α (slide "Inverting the Jacobian – Transpose"): Δθ = αJᵀe. */
 export function transposeStep(J: Float64Array, m: number, n: number, e: Float64Array): { dq: Float64Array; alpha: number } {
-  const dq = mulJt(new Float64Array(n), J, e, m, n);
-  const alpha = optimalAlpha(J, e, dq, m, n, new Float64Array(m));
-  for (let i = 0; i < n; i++) dq[i] *= alpha;
+  const dq = new Float64Array(n);
+  const alpha = transposeDelta(dq, J, e, m, n, new Float64Array(m));
   return { dq, alpha };
 }
 

@@ -1,0 +1,233 @@
+/**
+ * The CCD workspace, shared by the lecture sweep (./lecture/ccd.ts) and the enhanced one (./ccd.ts):
+ * the list of joint updates of a sweep, in order (tip to root), and the buffers a sweep writes into.
+ * Built once per problem; rebuilt when the locks or the goals' effectors change.
+ */
+import { JointKind } from '../chain/skeleton';
+import type { SaddleScratch } from './jacobianCommon';
+import { createLayerTrace, type CcdSubstep, type IkProblem, type StepTrace } from './types';
+
+/** How one joint update moves: a turn about an axis, a slide along one, a screw, or a ball joint. */
+export const Update = { Hinge: 0, Slide: 1, Screw: 2, Ball: 3 } as const;
+export type Update = (typeof Update)[keyof typeof Update];
+
+/** A slide's direction: the joint axis, or a planar joint's in-plane e1 or e2. */
+export const Direction = { Axis: 0, E1: 1, E2: 2 } as const;
+
+
+export interface CcdWorkspace {
+  /** the joint updates of one sweep, in order (tip to root): joint, first variable, kind, slide direction */
+  updateCount: number;
+  updateJoint: Int32Array;
+  updateVariable: Int32Array;
+  updateKind: Uint8Array;
+  updateDirection: Uint8Array;
+  /** one record per update, reused every sweep */
+  substeps: CcdSubstep[];
+  trace: StepTrace;
+  /** per goal, during a sweep: its effector's world position (3) and world axes x, y, z (9) */
+  effector: Float64Array;
+  effectorAxes: Float64Array;
+  /** what the update list was built for: it is rebuilt when the locks or the goals' effectors change */
+  builtLocked: Uint8Array;
+  builtGoals: Int32Array;
+  /** obstacles only: world origins of each joint before and after its own motion, and of each effector */
+  jointOrigin: Float64Array;
+  linkOrigin: Float64Array;
+  effectorOrigin: Float64Array;
+  /** joint i's subtree is skeleton.order[orderIndex[i] .. subtreeEnd[i]) (the order is depth-first) */
+  orderIndex: Int32Array;
+  subtreeEnd: Int32Array;
+  /** the sweep in progress uses the plain rule (the look-ahead is off or did not help) */
+  plain: boolean;
+  /** ball joints' scratch: per goal, r = p − o and the three effector axes (12 numbers) */
+  ballVectors: Float64Array;
+  /** q at the start of the sweep, to redo it with the plain rule */
+  qStart: Float64Array;
+  /** the sub-step records in root-to-tip order (the same objects as `substeps`), for reversed sweeps */
+  substepsReversed: CcdSubstep[];
+  /** per goal: its effector's reach bound from the root (Skeleton.reachUpperBound) and that root joint */
+  goalReach: Float64Array;
+  goalRoot: Int32Array;
+  /** whether some goal has an orientation (else the effector axes are not tracked during a sweep) */
+  orientation: boolean;
+  /** some update is a ball joint (reversed sweeps do not carry the moved frames a ball needs) */
+  hasBall: boolean;
+  /** the enhanced sweep in progress: obstacle avoidance acts (the layer is on and there are obstacles); limits wrap */
+  avoid: boolean;
+  wrap: boolean;
+  /** the sweep in progress runs root to tip (a single goal beyond reach, see "Unreachable targets") */
+  reverse: boolean;
+  /**
+   * reversed sweeps: the rigid motion made so far in this sweep by the joints above the one being
+   * updated, as the columns of its rotation (0..8) and its translation (9..11); it carries the
+   * frames of the last forward() to where the joint now is
+   */
+  carried: Float64Array;
+  /** for a sweep that made no progress: the way out of a saddle (jacobianCommon.ts leaveSaddle) */
+  saddle: SaddleScratch;
+  /** the lecture sweep's scratch for the update being made: its pivot o and unit world axis a (world, metres), */
+  pivot: Float64Array;
+  axis: Float64Array;
+  /** the change made (turn in radians, slide in metres), */
+  change: Float64Array;
+  /** the rule's sums (C = Σ w r⊥·d⊥, S = Σ w a·(r × d), W = Σ w, A = Σ w a·(t − p)) */
+  sums: { C: number; S: number; W: number; A: number };
+  /** and four quaternions for a ball joint */
+  quat: Float64Array;
+}
+
+export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
+  const sk = problem.skeleton;
+  const nJ = sk.jointCount;
+  const orderIndex = new Int32Array(nJ);
+  const subtreeEnd = new Int32Array(nJ);
+  for (let t = 0; t < nJ; t++) orderIndex[sk.order[t]] = t;
+  // subtree sizes, children before parents
+  const size = new Int32Array(nJ).fill(1);
+  for (let t = nJ - 1; t >= 0; t--) { const i = sk.order[t]; if (sk.parent[i] >= 0) size[sk.parent[i]] += size[i]; }
+  for (let i = 0; i < nJ; i++) subtreeEnd[i] = orderIndex[i] + size[i];
+  const ws: CcdWorkspace = {
+    updateCount: 0,
+    updateJoint: new Int32Array(0),
+    updateVariable: new Int32Array(0),
+    updateKind: new Uint8Array(0),
+    updateDirection: new Uint8Array(0),
+    substeps: [],
+    trace: { solver: 'ccd', variant: 'lecture', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, substeps: [], saddle: false, layers: createLayerTrace() },
+    saddle: { ws: null, skeleton: null },
+    effector: new Float64Array(0),
+    effectorAxes: new Float64Array(0),
+    builtLocked: new Uint8Array(sk.dof),
+    builtGoals: new Int32Array(0),
+    jointOrigin: new Float64Array(3 * nJ),
+    linkOrigin: new Float64Array(3 * nJ),
+    effectorOrigin: new Float64Array(3 * sk.effectorCount),
+    orderIndex,
+    subtreeEnd,
+    plain: true,
+    ballVectors: new Float64Array(0),
+    qStart: new Float64Array(sk.dof),
+    substepsReversed: [],
+    goalReach: new Float64Array(0),
+    goalRoot: new Int32Array(0),
+    orientation: false,
+    hasBall: false,
+    reverse: false,
+    avoid: false,
+    wrap: false,
+    carried: new Float64Array(12),
+    pivot: new Float64Array(3),
+    axis: new Float64Array(3),
+    change: new Float64Array(2),
+    sums: { C: 0, S: 0, W: 0, A: 0 },
+    quat: new Float64Array(16),
+  };
+  buildUpdates(problem, ws);
+  return ws;
+}
+
+/** The list of joint updates of a sweep: tip to root, only joints that move some goal's effector. */
+export function buildUpdates(problem: IkProblem, ws: CcdWorkspace): void {
+  const sk = problem.skeleton, nJ = sk.jointCount, locked = problem.locked;
+  const joints: number[] = [], variables: number[] = [], kinds: number[] = [], directions: number[] = [];
+  const add = (i: number, v: number, kind: Update, direction = 0) => {
+    if (locked[v]) return;
+    joints.push(i); variables.push(v); kinds.push(kind); directions.push(direction);
+  };
+  for (let t = nJ - 1; t >= 0; t--) {
+    const i = sk.order[t];
+    if (!problem.goals.some((g) => sk.moves[g.effector * nJ + i])) continue;
+    const v = sk.qOffset[i];
+    switch (sk.kind[i]) {
+      case JointKind.Revolute: add(i, v, Update.Hinge); break;
+      case JointKind.Prismatic: add(i, v, Update.Slide); break;
+      case JointKind.Cylindrical: add(i, v, Update.Hinge); add(i, v + 1, Update.Slide); break;
+      case JointKind.Screw: add(i, v, Update.Screw); break;
+      // planar: T(u·e1 + v·e2)·R(φ); φ is the outer motion, so it goes first on the way to the root
+      case JointKind.Planar: add(i, v + 2, Update.Hinge); add(i, v, Update.Slide, Direction.E1); add(i, v + 1, Update.Slide, Direction.E2); break;
+      case JointKind.Spherical:
+        if (!(locked[v] && locked[v + 1] && locked[v + 2])) { joints.push(i); variables.push(v); kinds.push(Update.Ball); directions.push(0); }
+        break;
+      default: break;
+    }
+  }
+  const n = joints.length;
+  ws.updateCount = n;
+  ws.updateJoint = Int32Array.from(joints);
+  ws.updateVariable = Int32Array.from(variables);
+  ws.updateKind = Uint8Array.from(kinds);
+  ws.updateDirection = Uint8Array.from(directions);
+  ws.substeps = Array.from({ length: n }, (_, u) => ({
+    joint: joints[u], pivot: [0, 0, 0], effector: [0, 0, 0], target: [0, 0, 0], axis: [0, 0, 1],
+    angle: 0, desired: 0, clampedByDamping: false, clampedByLimit: false, clampedByObstacle: false,
+  }));
+  ws.substepsReversed = ws.substeps.slice().reverse();
+  ws.hasBall = kinds.includes(Update.Ball);
+  ws.builtLocked.set(locked);
+  ws.builtGoals = Int32Array.from(problem.goals, (g) => g.effector);
+  const G = problem.goals.length;
+  ws.goalReach = Float64Array.from(problem.goals, (g) => sk.reachUpperBound(g.effector));
+  ws.goalRoot = Int32Array.from(problem.goals, (g) => {
+    let root = sk.effectorParent[g.effector];
+    while (sk.parent[root] >= 0) root = sk.parent[root];
+    return root;
+  });
+  ws.effector = new Float64Array(3 * G);
+  ws.effectorAxes = new Float64Array(9 * G);
+  ws.ballVectors = new Float64Array(12 * G);
+}
+
+/** Rebuilds the update list if the locks or the goals' effectors changed since it was built. */
+export function ensureUpdates(problem: IkProblem, ws: CcdWorkspace): void {
+  let same = ws.builtGoals.length === problem.goals.length;
+  for (let g = 0; same && g < problem.goals.length; g++) same = ws.builtGoals[g] === problem.goals[g].effector;
+  for (let v = 0; same && v < problem.locked.length; v++) same = ws.builtLocked[v] === problem.locked[v];
+  if (!same) buildUpdates(problem, ws);
+}
+
+/** The number of joint updates in one sweep (what `ccdPartialSweep` counts). */
+export function ccdUpdateCount(problem: IkProblem, workspace: CcdWorkspace): number {
+  ensureUpdates(problem, workspace);
+  return workspace.updateCount;
+}
+
+/** Whether some goal has an orientation to match. */
+export function hasOrientation(problem: IkProblem): boolean {
+  for (let g = 0; g < problem.goals.length; g++) if (problem.goals[g].rotation && problem.goals[g].orientationWeight > 0) return true;
+  return false;
+}
+
+/**
+ * trace.orientationErrorAfter ← the largest orientation error over the pose goals, radians: the angle
+ * of R_goal·R_effᵀ, atan2(sin θ, cos θ) from its skew part and trace, as goals.ts's
+ * maxOrientationError computes it, but stored rather than returned (a returned double is boxed).
+ */
+export function recordOrientation(problem: IkProblem, trace: StepTrace): void {
+  const f = problem.skeleton.effectorFrame;
+  let e = 0;
+  for (let g = 0; g < problem.goals.length; g++) {
+    const R = problem.goals[g].rotation;
+    if (!R) continue;
+    const b = 16 * problem.goals[g].effector;
+    const e00 = f[b], e10 = f[b + 1], e20 = f[b + 2], e01 = f[b + 4], e11 = f[b + 5], e21 = f[b + 6], e02 = f[b + 8], e12 = f[b + 9], e22 = f[b + 10];
+    const m00 = R[0] * e00 + R[1] * e01 + R[2] * e02, m01 = R[0] * e10 + R[1] * e11 + R[2] * e12, m02 = R[0] * e20 + R[1] * e21 + R[2] * e22;
+    const m10 = R[3] * e00 + R[4] * e01 + R[5] * e02, m11 = R[3] * e10 + R[4] * e11 + R[5] * e12, m12 = R[3] * e20 + R[4] * e21 + R[5] * e22;
+    const m20 = R[6] * e00 + R[7] * e01 + R[8] * e02, m21 = R[6] * e10 + R[7] * e11 + R[8] * e12, m22 = R[6] * e20 + R[7] * e21 + R[8] * e22;
+    const vx = m21 - m12, vy = m02 - m20, vz = m10 - m01;
+    const angle = Math.atan2(0.5 * Math.sqrt(vx * vx + vy * vy + vz * vz), 0.5 * (m00 + m11 + m22 - 1));
+    if (angle > e) e = angle;
+  }
+  trace.orientationErrorAfter = e;
+}
+
+/** Copies each goal's effector position and axes from the frames of the last forward(). */
+export function loadGoals(problem: IkProblem, ws: CcdWorkspace): void {
+  const E = problem.skeleton.effectorFrame;
+  for (let g = 0; g < problem.goals.length; g++) {
+    const b = 16 * problem.goals[g].effector;
+    ws.effector[3 * g] = E[b + 12]; ws.effector[3 * g + 1] = E[b + 13]; ws.effector[3 * g + 2] = E[b + 14];
+    for (let c = 0; c < 3; c++) for (let r = 0; r < 3; r++) ws.effectorAxes[9 * g + 3 * c + r] = E[b + 4 * c + r];
+  }
+}
+
