@@ -95,10 +95,10 @@ describe("the lecture's three-link CCD example (planar3: three unit links about 
     expect(t.errorAfter).toBeCloseTo(Math.SQRT2 - Math.sqrt(3 - Math.SQRT2), 14);
   });
 
-  it('with the look-ahead (the default) one sweep lands on the target: joint 3 sets |e − p₂| = |t − p₂| = 1 (law of cosines)', () => {
+  it('with the look-ahead layer (ccdLookahead) one sweep lands on the target: joint 3 sets |e − p₂| = |t − p₂| = 1 (law of cosines)', () => {
     const sk = new Skeleton(loadChain('planar3'));
     const problem = fromZero(sk, [{ position: [1, 1, 0] }]);
-    const opts = withDefaults({});
+    const opts = withDefaults({ ccdLookahead: true });
     const t = ccdSolver.step(problem, ccdSolver.createWorkspace(problem, opts), opts);
     // two unit links from p₂ = (1, 0) reaching distance 1: cos θ₃ = (1 − 2)/2, θ₃ = ±2π/3
     expect(Math.abs(t.substeps![0].angle)).toBeCloseTo((2 * Math.PI) / 3, 12);
@@ -111,19 +111,20 @@ describe("the lecture's three-link CCD example (planar3: three unit links about 
 // ─────────────────────────────────────────────────────────────────────────────────────────────
 
 describe('the shared benchmark targets, from the straight start (within 100 sweeps, to 1e-3)', () => {
-  // Measured on the full files: 100 % on all four (500, 500, 500 and 200 cases); the plain rule
-  // (ccdLookahead: false) gets 97.0 %, 100 %, 95.6 % and 100 %.
+  // The enhanced variant. Measured on the full files: 100 % on all four (500, 500, 500 and 200
+  // cases); the plain rule (the lecture variant, no look-ahead) gets 97.0 %, 100 %, 95.6 % and 100 %.
+  const enhanced = withDefaults({ variant: 'enhanced' });
   for (const name of ['planar3', 'planar10', 'spatial7', 'snake100']) {
-    it(`${name}: at least 99 of the first 100 reachable cases`, () => {
+    it(`${name}: at least 99 of the first 100 reachable cases (enhanced)`, () => {
       const sk = new Skeleton(loadChain(name));
       const problem = fromZero(sk, [{ position: [0, 0, 0] }]);
-      const ws = ccdSolver.createWorkspace(problem, withDefaults());
+      const ws = ccdSolver.createWorkspace(problem, enhanced);
       let converged = 0;
       for (const c of loadTargets(name).reachable.slice(0, 100)) {
         problem.goals[0].position.set(c.position);
         sk.q.fill(0);
         sk.forward();
-        const r = solve(problem, ccdSolver, {}, { workspace: ws });
+        const r = solve(problem, ccdSolver, enhanced, { workspace: ws });
         expect(allFinite(r.q)).toBe(true);
         if (r.positionError <= 1e-3) converged++;
       }
@@ -132,20 +133,21 @@ describe('the shared benchmark targets, from the straight start (within 100 swee
   }
 
   // final distance − the closest reachable distance, over the first 20 unreachable targets
-  // (measured: ~1e-15 on all four: a goal beyond reach is swept root to tip, which keeps the straight
-  // start straight; the tip-to-root rule left snake100 up to 0.24 m short after 100 sweeps)
+  // (measured: ~1e-15 on all four: with the root-to-tip layer (ccdReverseSweep) a goal beyond reach is
+  // swept root to tip, which keeps the straight start straight; the lecture's tip-to-root rule left
+  // snake100 up to 0.24 m short after 100 sweeps)
   const bound: Record<string, number> = { planar3: 1e-9, planar10: 1e-9, spatial7: 1e-9, snake100: 1e-9 };
   for (const name of Object.keys(bound)) {
-    it(`${name}: unreachable targets end stretched toward the target (gap < ${bound[name]})`, () => {
+    it(`${name}: unreachable targets end stretched toward the target (gap < ${bound[name]}; enhanced)`, () => {
       const sk = new Skeleton(loadChain(name));
       const targets = loadTargets(name);
       const problem = fromZero(sk, [{ position: [0, 0, 0] }]);
-      const ws = ccdSolver.createWorkspace(problem, withDefaults());
+      const ws = ccdSolver.createWorkspace(problem, enhanced);
       for (const c of targets.unreachable.slice(0, 20)) {
         problem.goals[0].position.set(c.position);
         sk.q.fill(0);
         sk.forward();
-        const r = solve(problem, ccdSolver, {}, { workspace: ws });
+        const r = solve(problem, ccdSolver, enhanced, { workspace: ws });
         expect(r.status).toBe('unreachable');
         const gap = r.positionError - closestReachable(name, c.position, targets.reach_upper_bound, sk);
         expect(gap).toBeGreaterThan(-1e-9);
@@ -172,13 +174,14 @@ function hingeChain(lengths: number[], axes: [number, number, number][]): ChainD
 const arbFar = fc.record({ az: fc.double({ min: -Math.PI, max: Math.PI, noNaN: true }), el: fc.double({ min: -1.4, max: 1.4, noNaN: true }), beyond: fc.double({ min: 1.01, max: 3, noNaN: true }) });
 const lengthsArb = (min: number, max: number) => fc.array(fc.double({ min: 0.05, max: 1, noNaN: true }), { minLength: min, maxLength: max });
 
-describe('unreachable targets: a single goal beyond reach is swept root to tip', () => {
+describe('unreachable targets: with the root-to-tip layer (ccdReverseSweep) a single goal beyond reach is swept root to tip', () => {
+  const reverse = withDefaults({ ccdReverseSweep: true });
   it('random planar chains (3–30 hinges about z) end stretched at |t| − reach, from the straight start', () => {
     fc.assert(fc.property(lengthsArb(3, 30), arbFar, (lengths, far) => {
       const sk = new Skeleton(hingeChain(lengths, lengths.map(() => [0, 0, 1] as [number, number, number])));
       const reach = lengths.reduce((a, b) => a + b, 0), r = far.beyond * reach;
       const problem = fromZero(sk, [{ position: [r * Math.cos(far.az), r * Math.sin(far.az), 0] }]);
-      const result = solve(problem, ccdSolver, {});
+      const result = solve(problem, ccdSolver, reverse);
       expect(result.status).toBe('unreachable');
       expect(result.positionError - (r - reach)).toBeLessThan(1e-9);
       expect(result.positionError - (r - reach)).toBeGreaterThan(-1e-9);
@@ -191,7 +194,7 @@ describe('unreachable targets: a single goal beyond reach is swept root to tip',
       const reach = lengths.reduce((a, b) => a + b, 0), r = far.beyond * reach;
       const t = [r * Math.cos(far.el) * Math.cos(far.az), r * Math.cos(far.el) * Math.sin(far.az), r * Math.sin(far.el)];
       const problem = fromZero(sk, [{ position: t }]);
-      const result = solve(problem, ccdSolver, {});
+      const result = solve(problem, ccdSolver, reverse);
       // the first joint (about z at the origin) keeps the second on the circle of radius L1 in the XY plane
       const L1 = lengths[0], rxy = Math.hypot(t[0], t[1]);
       const closest = Math.hypot(t[0] - (t[0] / rxy) * L1, t[1] - (t[1] / rxy) * L1, t[2]) - (reach - L1);
@@ -200,7 +203,7 @@ describe('unreachable targets: a single goal beyond reach is swept root to tip',
     }), { numRuns: 60 });
   });
 
-  it(`by default the look-ahead is used up to ${LOOKAHEAD_MAX_VARIABLES} variables and the plain rule beyond; true forces it`, () => {
+  it(`the enhanced variant uses the look-ahead up to ${LOOKAHEAD_MAX_VARIABLES} variables and the plain rule beyond; lookaheadMaxVariables: Infinity forces it; the lecture variant never`, () => {
     const firstSweep = (n: number, options: Partial<SolverOptions>) => {
       const lengths = Array.from({ length: n }, () => 5 / n);
       const sk = new Skeleton(hingeChain(lengths, lengths.map((_, k) => (k % 2 === 0 ? [0, 0, 1] : [0, 1, 0]) as [number, number, number])));
@@ -210,22 +213,27 @@ describe('unreachable targets: a single goal beyond reach is swept root to tip',
       return Array.from(sk.q);
     };
     for (const n of [LOOKAHEAD_MAX_VARIABLES, LOOKAHEAD_MAX_VARIABLES + 1]) {
-      const auto = firstSweep(n, {}), on = firstSweep(n, { ccdLookahead: true }), off = firstSweep(n, { ccdLookahead: false });
+      const auto = firstSweep(n, { variant: 'enhanced' });
+      const on = firstSweep(n, { variant: 'enhanced', lookaheadMaxVariables: Infinity }), off = firstSweep(n, { variant: 'enhanced', ccdLookahead: false });
       expect(on).not.toEqual(off);
       expect(auto).toEqual(n <= LOOKAHEAD_MAX_VARIABLES ? on : off);
+      // the lecture variant is the plain rule (tip to root: the target is within reach), to rounding
+      const lecture = firstSweep(n, {}), plain = firstSweep(n, { variant: 'enhanced', ccdLookahead: false, ccdReverseSweep: false });
+      lecture.forEach((x, v) => expect(Math.abs(x - plain[v])).toBeLessThan(1e-12));
+      expect(lecture).not.toEqual(on);
     }
   });
 
-  it('the lecture rule (ccdLookahead: false) still sweeps tip to root, and curls: the default gets closer', () => {
+  it('the lecture variant still sweeps tip to root, and curls: the root-to-tip layer gets closer', () => {
     const sk = new Skeleton(loadChain('snake100'));
     const problem = fromZero(sk, [{ position: [4, 4, 1] }]);
-    const lecture = withDefaults({ ccdLookahead: false });
+    const lecture = withDefaults({});
     const ws = ccdSolver.createWorkspace(problem, lecture);
     const t = ccdSolver.step(problem, ws, lecture);
     expect(t.substeps![0].joint).toBe(99);
     const plain = solve(problem, ccdSolver, lecture, { workspace: ws });
     sk.q.fill(0); sk.forward();
-    const ours = solve(problem, ccdSolver, {}, { workspace: ws });
+    const ours = solve(problem, ccdSolver, reverse, { workspace: ws });
     expect(ours.positionError).toBeLessThan(plain.positionError - 1e-3);
   });
 
@@ -233,9 +241,10 @@ describe('unreachable targets: a single goal beyond reach is swept root to tip',
     const sk = new Skeleton(loadChain('spatial7'));
     sk.setQ([0.3, -0.5, 0.8, 0.4, -0.7, 0.2, 0.6]);
     const problem = makeProblem(sk, [{ position: [2, -1.5, 1.2] }]);
-    const ws = ccdSolver.createWorkspace(problem, withDefaults()) as CcdWorkspace;
-    const t = ccdSolver.step(problem, ws, withDefaults());
+    const ws = ccdSolver.createWorkspace(problem, reverse) as CcdWorkspace;
+    const t = ccdSolver.step(problem, ws, reverse);
     const subs = t.substeps!;
+    expect(t.layers!.reverseSweep).toBe(true);
     expect(subs.map((x) => x.joint)).toEqual([0, 1, 2, 3, 4, 5, 6]);
     for (const x of subs) {
       // a hinge's own turn and those after it do not move its origin or axis: compare with the frames after the sweep
@@ -258,14 +267,15 @@ describe('unreachable targets: a single goal beyond reach is swept root to tip',
     const start = [0.3, -0.5, 0.8, 0.4, -0.7, 0.2, 0.6];
     for (let m = 1; m <= 7; m++) {
       sk.setQ(start);
-      const part = ccdPartialSweep(problem, ws, withDefaults(), m);
+      const part = ccdPartialSweep(problem, ws, reverse, m);
       expect(part.substeps!.map((x) => x.joint)).toEqual([0, 1, 2, 3, 4, 5, 6].slice(0, m));
       expect(part.substeps![m - 1].angle).toBe(subs[m - 1].angle);
     }
   });
 });
 
-describe("the look-ahead's closed form (two parallel hinges, one point goal)", () => {
+describe("the look-ahead layer's closed form (ccdLookahead; two parallel hinges, one point goal)", () => {
+  const lookahead = withDefaults({ ccdLookahead: true });
   it("spatial7, random poses and targets: the look-ahead's first turn is the best one for the tip joint given the best turn of the joint it counts on (brute force by forward kinematics)", () => {
     // after the tip turns by x, the joint it counts on turns the effector about its axis b through o_p, which keeps its height h along b and its distance ρ from
     // the axis, so the error left is (h − h_t)² + (ρ − ρ_t)²; minimised here over x by a grid of
@@ -278,8 +288,8 @@ describe("the look-ahead's closed form (two parallel hinges, one point goal)", (
       sk.setQ(q);
       const problem = makeProblem(sk, [{ position: t }]);
       if (Math.hypot(t[0], t[1], t[2]) > sk.reachUpperBound(0)) continue; // (beyond reach the sweep runs root to tip)
-      const ws = ccdSolver.createWorkspace(problem, withDefaults()) as CcdWorkspace;
-      const turn = ccdPartialSweep(problem, ws, withDefaults(), 1).substeps![0].desired;
+      const ws = ccdSolver.createWorkspace(problem, lookahead) as CcdWorkspace;
+      const turn = ccdPartialSweep(problem, ws, lookahead, 1).substeps![0].desired;
       sk.setQ(q);
       // the joint counted on: the root, unless the tip's axis is (within 10°) parallel to the root's; then the parent
       const F = sk.jointFrame, A = sk.axis;
@@ -315,7 +325,7 @@ describe("the look-ahead's closed form (two parallel hinges, one point goal)", (
       sk.setQ(q);
       const inner = Math.abs(lengths[0] - lengths[1]), outer = lengths[0] + lengths[1], r = inner + f * (outer - inner);
       const problem = makeProblem(sk, [{ position: [r * Math.cos(az), r * Math.sin(az), 0] }]);
-      const t = ccdSolver.step(problem, ccdSolver.createWorkspace(problem, withDefaults()), withDefaults());
+      const t = ccdSolver.step(problem, ccdSolver.createWorkspace(problem, lookahead), lookahead);
       expect(t.errorAfter).toBeLessThan(1e-9 * outer);
     }), { numRuns: 200 });
   });
@@ -430,7 +440,8 @@ describe('options and sub-steps', () => {
     expect(ccdUpdateCount(problem, ws)).toBe(7);
   });
 
-  it('limits: a hinge takes the other way round when that is allowed, else the better end', () => {
+  it('limits, with the limit-wrap layer (limitWrap): a hinge takes the other way round when that is allowed, else the better end', () => {
+    const wrap = withDefaults({ limitWrap: true });
     // one hinge with limits [−π/2, 3π/2] at 0: the target straight "behind" at −170° is reached by +190°
     const chain: ChainDescription = {
       format: 'kinematics-chain/1', name: 'one',
@@ -440,7 +451,7 @@ describe('options and sub-steps', () => {
     const sk = new Skeleton(chain);
     const goal = (deg: number) => [{ position: [Math.cos((deg * Math.PI) / 180), Math.sin((deg * Math.PI) / 180), 0] }];
     let problem = fromZero(sk, goal(-170));
-    let t = ccdSolver.step(problem, ccdSolver.createWorkspace(problem, withDefaults()), withDefaults());
+    let t = ccdSolver.step(problem, ccdSolver.createWorkspace(problem, wrap), wrap);
     expect(t.substeps![0].desired).toBeCloseTo((-170 * Math.PI) / 180, 14);
     expect(t.substeps![0].angle).toBeCloseTo((190 * Math.PI) / 180, 14);
     expect(t.substeps![0].clampedByLimit).toBe(false);
@@ -449,7 +460,7 @@ describe('options and sub-steps', () => {
     chain.joints[0].limits = [[-Math.PI / 4, Math.PI / 4]];
     const sk2 = new Skeleton(chain);
     problem = fromZero(sk2, goal(-150));
-    t = ccdSolver.step(problem, ccdSolver.createWorkspace(problem, withDefaults()), withDefaults());
+    t = ccdSolver.step(problem, ccdSolver.createWorkspace(problem, wrap), wrap);
     expect(t.substeps![0].clampedByLimit).toBe(true);
     expect(sk2.q[0]).toBe(-Math.PI / 4);
   });
@@ -554,17 +565,18 @@ function clearance(sk: Skeleton, o: Obstacle): number {
 }
 
 describe('obstacles', () => {
-  it('links never pass through a sphere in the way; the turns cut back are flagged', () => {
+  it('with the obstacle-avoidance layer, links never pass through a sphere in the way; the turns cut back are flagged', () => {
+    const avoid = withDefaults({ obstacleAvoidance: true });
     for (const name of ['planar3', 'planar10', 'spatial7']) {
       const sk = new Skeleton(loadChain(name));
       const reach = sk.reachUpperBound();
       const obstacle: Obstacle = { center: [0.45 * reach, 0.3 * reach, 0], radius: 0.12 * reach };
       const problem = fromZero(sk, [{ position: [0.3 * reach, 0.6 * reach, 0] }], [obstacle]);
       expect(clearance(sk, obstacle)).toBeGreaterThan(0);
-      const ws = ccdSolver.createWorkspace(problem, withDefaults());
+      const ws = ccdSolver.createWorkspace(problem, avoid);
       let cut = 0;
       for (let k = 0; k < 40; k++) {
-        const t = ccdSolver.step(problem, ws, withDefaults());
+        const t = ccdSolver.step(problem, ws, avoid);
         cut += t.substeps!.filter((s) => s.clampedByObstacle).length;
         expect(clearance(sk, obstacle)).toBeGreaterThan(-1e-9);
       }
@@ -628,7 +640,9 @@ const arbCase = (types?: JointType[]) => arbChain({ maxJoints: 7, limits: true, 
     q: arbQ(sk.dof, 2),
     targets: fc.array(vec3, { minLength: sk.effectorCount, maxLength: sk.effectorCount }),
     locked: fc.array(fc.constantFrom(0, 0, 0, 1), { minLength: sk.dof, maxLength: sk.dof }),
-    options: fc.record({ damping: fc.constantFrom(Infinity, 0.3), overshoot: fc.constantFrom(1, 1.3), ccdLookahead: fc.boolean() }),
+    // both variants; over the enhanced one the look-ahead on or off
+    options: fc.record({ variant: fc.constantFrom('lecture' as const, 'enhanced' as const), damping: fc.constantFrom(Infinity, 0.3), overshoot: fc.constantFrom(1, 1.3), ccdLookahead: fc.boolean() })
+      .map((o) => (o.variant === 'lecture' ? { variant: o.variant, damping: o.damping, overshoot: o.overshoot } : o)),
   });
 });
 
