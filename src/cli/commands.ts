@@ -7,8 +7,9 @@
  *   jacobian: {"chain", "q": [[...]], "rows"?: 3|6, "effector"?: name}
  *                                                               → {"results": [{"jacobian": [[...] rows × dof]}]}
  *   suvat:    {"known": {"u": 0, "a": 3, "t": 5}}              → {"solutions": [{s, u, v, a, t}], "notes"?: [...]}
- *   ik:       {"chain", "solver", "targets": [{position, rotation?, effector?}], "options"?, "start"?}
- *                                                               → {"results": [{q, iterations, positionError, orientationError?, status, microseconds}]}
+ *   ik:       {"chain", "solver", "targets": [{position, rotation?, effector?}], "options"?, "start"?, "trace"?}
+ *                                                               → {"results": [{q, iterations, positionError, orientationError?, status, microseconds, path?}]}
+ *             options.variant: "lecture" (default) | "enhanced"; every layer by its name (../core/ik/registry.ts)
  *
  * A `chain` is a chain object, a path to a chain file, or the name of a shipped preset (public/chains).
  */
@@ -20,7 +21,8 @@ import { Skeleton } from '../core/chain/skeleton';
 import { analyticJacobian } from '../core/chain/jacobian';
 import { rotationRows } from '../core/math/transform';
 import { solveSuvat, SuvatError } from '../core/motion/suvat';
-import { SOLVERS, SOLVER_NAMES, DEFAULT_OPTIONS, makeProblem, solve, type SolverName, type SolverOptions, type GoalInput } from '../core/ik/index';
+import { SOLVERS, SOLVER_NAMES, makeProblem, solve, withDefaults, type SolverName, type SolverOptions, type GoalInput } from '../core/ik/index';
+import { LAYERS, OPTIONS, SOLVER_INFO, VARIANTS, checkOption, layerOn, mapLegacyOptions, optionKeysOf } from '../core/ik/registry';
 import { MAX_TARGET_COORDINATE } from '../core/ik/goals';
 
 /** A request problem: reported as {"error"} with exit code 2. */
@@ -119,32 +121,40 @@ export function suvatCommand(req: Json): Json {
   }
 }
 
-/** Options every solver reads through the solve loop. */
-const LOOP_OPTIONS: (keyof SolverOptions)[] = ['maxIterations', 'tolerance', 'orientationTolerance', 'stallIterations', 'stallThreshold', 'restarts', 'seed'];
-
+/**
+ * The `options` field: every key must be an option of this solver in the core's registry (its loop,
+ * its own parameters, its layers, `variant`), with a value of the option's type and range. Legacy names
+ * are mapped (registry.ts mapLegacyOptions: `dampingMode`). A layer that needs another one (FABRIK's
+ * extrapolation needs the joint fit) must not be set on without it.
+ */
 export function readOptions(value: unknown, solver: SolverName): Partial<SolverOptions> {
   if (value === undefined) return {};
   const given = asObject(value, 'field "options"');
-  const allowed = new Set<string>([...LOOP_OPTIONS, ...SOLVERS[solver].options]);
+  const allowed = new Set<string>(optionKeysOf(solver));
+  if (solver === 'dls') allowed.add('dampingMode');
   const out: Record<string, unknown> = {};
   for (const [key, v] of Object.entries(given)) {
-    if (!allowed.has(key)) throw new InputError(`unknown option "${key}" for solver "${solver}"; it takes ${[...allowed].sort().join(', ')}`);
-    const def = (DEFAULT_OPTIONS as unknown as Record<string, unknown>)[key];
-    if (typeof def === 'number') {
-      if (typeof v !== 'number' || Number.isNaN(v)) throw new InputError(`option "${key}" must be a number, got ${JSON.stringify(v)}`);
-      const integer = ['maxIterations', 'restarts', 'stallIterations', 'seed'].includes(key);
-      if (integer && (!Number.isInteger(v) || v < 0)) throw new InputError(`option "${key}" must be a whole number ≥ 0, got ${v}`);
-      if (key === 'maxIterations' && (v < 1 || v > 1_000_000)) throw new InputError(`option "maxIterations" must be between 1 and 1000000, got ${v}`);
-      if (key === 'restarts' && v > 10_000) throw new InputError(`option "restarts" must be at most 10000, got ${v}`);
-      if (['tolerance', 'orientationTolerance'].includes(key) && !(v > 0)) throw new InputError(`option "${key}" must be greater than 0 (a solver can never reach an error of exactly 0), got ${v}`);
-      if (['lambda', 'damping', 'maxStep', 'cutoff', 'alpha', 'clampDistance', 'gammaMax', 'overshoot', 'stallThreshold'].includes(key) && v < 0) throw new InputError(`option "${key}" must not be negative, got ${v}`);
-      if (key === 'elbow' && v !== 1 && v !== -1) throw new InputError(`option "elbow" must be 1 or -1, got ${v}`);
-    } else if (typeof def === 'string') {
-      if (key === 'alphaMode' && v !== 'optimal' && v !== 'fixed') throw new InputError(`option "alphaMode" must be "optimal" or "fixed", got ${JSON.stringify(v)}`);
+    if (!allowed.has(key)) throw new InputError(`field "options.${key}": unknown option for solver "${solver}"; it takes ${[...allowed].sort().join(', ')}`);
+    if (key === 'variant' && !(VARIANTS as readonly unknown[]).includes(v)) throw new InputError(`field "options.variant" must be "lecture" or "enhanced", got ${JSON.stringify(v)}`);
+    if (key === 'dampingMode') {
+      if (v !== 'adaptive' && v !== 'fixed') throw new InputError(`field "options.dampingMode" must be "adaptive" or "fixed", got ${JSON.stringify(v)}`);
+      out[key] = v;
+      continue;
     }
-    out[key] = v;
+    const spec = OPTIONS[key as keyof SolverOptions];
+    const checked = checkOption(spec, v);
+    if (!checked.ok) throw new InputError(`field "options.${key}": ${checked.message}`);
+    out[key] = checked.value;
   }
-  return out as Partial<SolverOptions>;
+  const options = mapLegacyOptions(out) as Partial<SolverOptions>;
+  const full = withDefaults(options);
+  for (const key of SOLVER_INFO[solver].layers) {
+    const needs = LAYERS[key].requires;
+    if (needs && layerOn(full, key) && !layerOn(full, needs)) {
+      throw new InputError(`field "options.${key}": the layer "${LAYERS[key].label}" works only with "${LAYERS[needs].label}" (${needs}) on`);
+    }
+  }
+  return options;
 }
 
 function readGoal(value: unknown, where: string): GoalInput {
@@ -186,16 +196,32 @@ export function ikCommand(req: Json): Json {
     }
     return makeProblem(sk, goals);
   });
-  let workspace: unknown;
-  try {
-    workspace = solver.createWorkspace(problems[0], { ...DEFAULT_OPTIONS, ...options });
-  } catch (e) {
-    throw new InputError(`solver "${solverName}" cannot solve chain "${sk.name}": ${(e as Error).message}`);
-  }
-  const results = problems.map((problem) => {
+  if (req.trace !== undefined && typeof req.trace !== 'boolean') throw new InputError(`field "trace" must be true or false, got ${JSON.stringify(req.trace)}`);
+  const full = withDefaults(options);
+  // one workspace per shape of goals (a solver may refuse some: lecture FABRIK and pose goals)
+  const workspaces = new Map<string, unknown>();
+  const workspaceFor = (problem: (typeof problems)[number], i: number): unknown => {
+    const shape = problem.goals.map((g) => `${g.effector}${g.rotation ? 'r' : ''}`).join(',');
+    if (!workspaces.has(shape)) {
+      try {
+        workspaces.set(shape, solver.createWorkspace(problem, full));
+      } catch (e) {
+        const variant = SOLVER_INFO[solverName as SolverName].iterative ? ` (${full.variant} variant)` : '';
+        throw new InputError(`field "targets[${i}]": solver "${solverName}"${variant} cannot solve it on chain "${sk.name}": ${(e as Error).message}`);
+      }
+    }
+    return workspaces.get(shape);
+  };
+  problems.forEach((problem, i) => workspaceFor(problem, i));
+  const results = problems.map((problem, i) => {
     sk.setQ(start);
+    // trace: the joint values after each iteration, per run (restarts), then the returned run's
+    const paths: number[][][] = [];
+    const hooks = req.trace === true
+      ? { workspace: workspaceFor(problem, i), onRun: () => { paths.push([]); }, onStep: () => { paths[paths.length - 1].push(Array.from(sk.q)); } }
+      : { workspace: workspaceFor(problem, i) };
     const t0 = performance.now();
-    const r = solve(problem, solver, options, { workspace });
+    const r = solve(problem, solver, full, hooks);
     const microseconds = (performance.now() - t0) * 1000;
     const pose = problem.goals.some((g) => g.rotation);
     return {
@@ -205,6 +231,7 @@ export function ikCommand(req: Json): Json {
       ...(pose ? { orientationError: r.orientationError } : {}),
       status: r.status,
       microseconds: Math.round(microseconds * 1000) / 1000,
+      ...(req.trace === true ? { path: paths[r.run] ?? [] } : {}),
     };
   });
   return { results };

@@ -87,4 +87,100 @@ describe('kin CLI', () => {
     expect(JSON.parse(bad.stdout).error).toMatch(/"q"/);
     expect(bad.stderr.trim().split('\n')).toHaveLength(1);
   });
+
+  describe('ik: variant and trace', () => {
+    const q = (r: { q: number[] }) => r.q;
+    it('the default is the lecture variant: the same answer as "variant": "lecture", and not the enhanced one', () => {
+      const req = { chain: 'planar3', solver: 'ccd', start: [0.3, 0.3, 0.3], targets: [{ position: [1.2, 1.6, 0] }] };
+      const plain = run('ik', req).output.results as { q: number[]; iterations: number }[];
+      const lecture = run('ik', { ...req, options: { variant: 'lecture' } }).output.results as { q: number[]; iterations: number }[];
+      const enhanced = run('ik', { ...req, options: { variant: 'enhanced' } }).output.results as { q: number[]; iterations: number }[];
+      expect(q(plain[0])).toEqual(q(lecture[0]));
+      expect(enhanced[0].iterations).toBe(1); // the look-ahead's two-joint answer
+      expect(lecture[0].iterations).toBeGreaterThan(1); // the slide's rule needs several sweeps
+      // a layer alone, by its name, gives the enhanced answer here (the look-ahead is what converges in one sweep)
+      const lookahead = run('ik', { ...req, options: { ccdLookahead: true } }).output.results as { iterations: number }[];
+      expect(lookahead[0].iterations).toBe(1);
+    });
+
+    it('"trace": true adds the joint values after each iteration; the last is q', () => {
+      for (const solver of ['ccd', 'jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls', 'fabrik']) {
+        const { output, code } = run('ik', { chain: 'planar3', solver, trace: true, targets: [{ position: [1, 1.5, 0] }, { position: [9, 9, 0] }] });
+        expect(code, solver).toBe(0);
+        for (const r of output.results as { q: number[]; iterations: number; path: number[][] }[]) {
+          expect(r.path.length, solver).toBe(r.iterations);
+          expect(r.path.every((p) => p.length === 3 && p.every(Number.isFinite))).toBe(true);
+          expect(r.path[r.path.length - 1]).toEqual(r.q);
+        }
+      }
+      // without "trace" there is no path
+      const plain = run('ik', { chain: 'planar3', solver: 'ccd', targets: [{ position: [1, 1.5, 0] }] }).output.results as Record<string, unknown>[];
+      expect('path' in plain[0]).toBe(false);
+    });
+
+    it('with restarts, the path is the one of the run that was returned', () => {
+      // a pose the arm does not reach from zero within a few iterations: restarts are used
+      const req = {
+        chain: 'puma560', solver: 'dls', trace: true,
+        options: { variant: 'enhanced', restarts: 20, maxIterations: 30, tolerance: 1e-6, orientationTolerance: 1e-6 },
+        targets: [{ position: [0.3, -0.2, 0.5], rotation: [[0, 0, 1], [0, -1, 0], [1, 0, 0]] }],
+      };
+      const { output, code } = run('ik', req);
+      expect(code).toBe(0);
+      const r = (output.results as { q: number[]; iterations: number; path: number[][] }[])[0];
+      expect(r.path.length).toBe(r.iterations);
+      if (r.iterations > 0) expect(r.path[r.path.length - 1]).toEqual(r.q);
+    });
+
+    it('an unknown variant, layer or bad layer value exits 2 with a message naming the field', () => {
+      const base = { chain: 'planar3', solver: 'ccd', targets: [{ position: [1, 1, 0] }] };
+      const cases: [unknown, RegExp][] = [
+        [{ variant: 'fancy' }, /options\.variant.*lecture.*enhanced/],
+        [{ lookahead: true }, /options\.lookahead.*unknown option/],
+        [{ ccdLookahead: 'yes' }, /options\.ccdLookahead.*true or false/],
+        [{ lineSearch: true }, /options\.lineSearch.*unknown option/], // a Jacobian layer: not CCD's
+        [{ restarts: -1 }, /options\.restarts/],
+      ];
+      for (const [options, re] of cases) {
+        const { output, code } = run('ik', { ...base, options });
+        expect(code, JSON.stringify(options)).toBe(2);
+        expect(String(output.error)).toMatch(re);
+      }
+      const needs = run('ik', { chain: 'planar3', solver: 'fabrik', targets: [{ position: [1, 1, 0] }], options: { fabrikExtrapolate: true } });
+      expect(needs.code).toBe(2);
+      expect(String(needs.output.error)).toMatch(/fabrikExtrapolate.*fabrikJointFit/);
+      const trace = run('ik', { ...base, trace: 'yes' });
+      expect(trace.code).toBe(2);
+      expect(String(trace.output.error)).toMatch(/"trace"/);
+      // the lecture FABRIK refuses a chain whose points do not keep their distances, and says why
+      const gallery = run('ik', { chain: 'joint-gallery', solver: 'fabrik', targets: [{ position: [0.2, 0.3, 0.5] }] });
+      expect(gallery.code).toBe(2);
+      expect(String(gallery.output.error)).toMatch(/lecture FABRIK.*enhanced/);
+      expect(run('ik', { chain: 'joint-gallery', solver: 'fabrik', targets: [{ position: [0.2, 0.3, 0.5] }], options: { variant: 'enhanced' } }).code).toBe(0);
+    });
+
+    it('today\'s dampingMode still works: "adaptive" is the adaptive-damping layer with lambda as its factor', () => {
+      const base = { chain: 'planar3', solver: 'dls', targets: [{ position: [1.1, 1.3, 0] }], trace: true };
+      const legacy = run('ik', { ...base, options: { dampingMode: 'adaptive', lambda: 0.3 } }).output.results as { path: number[][] }[];
+      const layer = run('ik', { ...base, options: { adaptiveDamping: 0.3 } }).output.results as { path: number[][] }[];
+      expect(legacy[0].path).toEqual(layer[0].path);
+      const constant = run('ik', { ...base, options: { lambda: 0.3 } }).output.results as { path: number[][] }[];
+      expect(constant[0].path).not.toEqual(layer[0].path);
+    });
+
+    it('answers with both variants and a trace on every shipped chain and iterative solver (FABRIK\'s lecture variant may refuse, with exit 2)', () => {
+      for (const name of chainNames()) {
+        for (const solver of ['ccd', 'jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls', 'fabrik']) {
+          for (const variant of ['lecture', 'enhanced']) {
+            const { output, code } = run('ik', { chain: name, solver, trace: true, options: { variant, maxIterations: 5 }, targets: [{ position: [0.3, 0.2, 0.4] }] });
+            if (code === 2 && solver === 'fabrik' && variant === 'lecture') { expect(String(output.error)).toMatch(/lecture FABRIK/); continue; }
+            expect(code, `${name} ${solver} ${variant}: ${JSON.stringify(output)}`).toBe(0);
+            const r = (output.results as { q: number[]; path: number[][]; iterations: number }[])[0];
+            expect(r.q.every(Number.isFinite)).toBe(true);
+            expect(r.path.length).toBe(r.iterations);
+          }
+        }
+      }
+    });
+  });
 });

@@ -252,7 +252,8 @@ export function mapLegacyOptions(input: Record<string, unknown>): Record<string,
 /** The solver's options the user may set: the loop's, the method's, its layers' (and their parameters), and the variant. */
 export function optionKeysOf(solver: SolverName): OptionKey[] {
   const info = SOLVER_INFO[solver];
-  if (!info.iterative) return [...info.params];
+  // (the analytic solver accepts `variant` without effect, and the loop's options as before)
+  if (!info.iterative) return ['variant', ...LOOP_OPTIONS, ...info.params];
   const keys: OptionKey[] = ['variant', ...LOOP_OPTIONS, ...info.params, ...info.layers];
   if (info.layers.includes('ccdLookahead')) keys.push('lookaheadMaxVariables');
   return keys;

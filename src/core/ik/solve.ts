@@ -17,11 +17,15 @@ export interface SolveResult {
   orientationError: number;
   /** how many random restarts were used (0 = the first start succeeded or restarts were off) */
   restartsUsed: number;
+  /** which run the result comes from: 0 the first start, r the r-th restart */
+  run: number;
 }
 
 export interface SolveHooks {
   /** called after every iteration with the step's trace (owned by the workspace: copy to keep) */
   onStep?: (trace: StepTrace, iteration: number) => void;
+  /** called as each run starts (0: the first start, r: the r-th restart), before its first step */
+  onRun?: (run: number) => void;
   /** a workspace from solver.createWorkspace for this problem, to reuse across solves */
   workspace?: unknown;
   /** where to write the result's q (length skeleton.dof), instead of a new array: then result.q is this array */
@@ -73,8 +77,9 @@ export function solve(problem: IkProblem, solver: Solver, partial: Partial<Solve
   sk.clampToLimits();
   sk.forward();
   const workspace = hooks.workspace ?? solver.createWorkspace(problem, options);
+  hooks.onRun?.(0);
   let best = runOnce(problem, solver, options, workspace, hooks);
-  let restartsUsed = 0;
+  let restartsUsed = 0, bestRun = 0;
   if (best.status !== 'converged' && options.restarts > 0) {
     const bestQ = new Float64Array(sk.q);
     const random = mulberry32(options.seed);
@@ -82,9 +87,10 @@ export function solve(problem: IkProblem, solver: Solver, partial: Partial<Solve
     restarts.add(problem, sk.q); // the first attempt's end
     for (let r = 1; r <= options.restarts; r++) {
       restarts.next(problem, random);
+      hooks.onRun?.(r);
       const attempt = runOnce(problem, solver, options, workspace, hooks);
       restartsUsed = r;
-      if (score(attempt) < score(best)) { best = attempt; bestQ.set(sk.q); }
+      if (score(attempt) < score(best)) { best = attempt; bestQ.set(sk.q); bestRun = r; }
       if (attempt.status === 'converged') break;
       restarts.add(problem, sk.q);
     }
@@ -94,7 +100,7 @@ export function solve(problem: IkProblem, solver: Solver, partial: Partial<Solve
   // written out field by field: on V8 a spread followed by more properties takes a slow path (≈ 3 µs)
   let q: Float64Array;
   if (hooks.q) { q = hooks.q; q.set(sk.q); } else q = new Float64Array(sk.q);
-  return { q, iterations: best.iterations, status: best.status, positionError: best.positionError, orientationError: best.orientationError, restartsUsed };
+  return { q, iterations: best.iterations, status: best.status, positionError: best.positionError, orientationError: best.orientationError, restartsUsed, run: bestRun };
 }
 
 function score(r: { positionError: number; orientationError: number }): number {
