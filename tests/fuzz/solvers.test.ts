@@ -1,13 +1,14 @@
 /**
  * Solver robustness at scale: random chains (every joint type, trees, limits), random targets (near,
  * far, at the root, absurdly far), random starts and locks. For every solver: no exception, no NaN or
- * Infinity, limits hold after every step, and no single iteration takes unboundedly long.
+ * Infinity, limits hold after every step, and no single iteration takes unboundedly long. Every
+ * iterative solver in both variants (the lecture one, the default, and the enhanced one, every layer on).
  * `npm test` runs a small sample; `npm run fuzz` (FUZZ_LONG=1) runs 10⁵ cases per solver.
  */
 import { describe, expect, it } from "vitest";
 import fc from 'fast-check';
 import { Skeleton } from '../../src/core/chain/skeleton';
-import { SOLVERS, SOLVER_NAMES, makeProblem, solve, mulberry32, type SolverName } from '../../src/core/ik/index';
+import { SOLVERS, SOLVER_NAMES, makeProblem, solve, mulberry32, type SolverName, type Variant } from '../../src/core/ik/index';
 import { arbChain, serialChain } from '../helpers/chains';
 import type { ChainDescription } from '../../src/core/chain/types';
 
@@ -26,8 +27,9 @@ const arbTwoLink = fc.record({ l1: fc.double({ min: 0.05, max: 3, noNaN: true })
   effectors: [{ name: 'tip', parent: 'b', origin: { xyz: [l2, 0, 0], rpy: [0, 0, 0] } }],
 }));
 
-const arbCase = (name: SolverName) => fc.record({
-  chain: name === 'analytic' ? arbTwoLink : arbChain({ maxJoints: 8, limits: true }),
+const arbCase = (name: SolverName, variant: Variant) => fc.record({
+  // lecture FABRIK moves points that keep their distances: hinges, ball and fixed joints (it refuses other chains: ik-fabrik.test.ts)
+  chain: name === 'analytic' ? arbTwoLink : arbChain({ maxJoints: 8, limits: true, types: name === 'fabrik' && variant === 'lecture' ? ['revolute', 'spherical', 'fixed'] : undefined }),
   seed: fc.integer({ min: 1, max: 2 ** 30 }),
   scale: fc.constantFrom(0, 0.5, 1, 3, 1e6),
   lockSome: fc.boolean(),
@@ -35,7 +37,7 @@ const arbCase = (name: SolverName) => fc.record({
   obstacles: fc.boolean(),
 });
 
-function checkCase(name: SolverName, c: { chain: ChainDescription; seed: number; scale: number; lockSome: boolean; pose: boolean; obstacles: boolean }) {
+function checkCase(name: SolverName, variant: Variant, c: { chain: ChainDescription; seed: number; scale: number; lockSome: boolean; pose: boolean; obstacles: boolean }) {
   const sk = new Skeleton(c.chain);
   const random = mulberry32(c.seed);
   const r = () => 2 * random() - 1;
@@ -51,7 +53,7 @@ function checkCase(name: SolverName, c: { chain: ChainDescription; seed: number;
   sk.forward();
   let last = performance.now();
   let worst = 0;
-  const result = solve(problem, SOLVERS[name], { maxIterations: 20, restarts: c.pose ? 1 : 0 }, {
+  const result = solve(problem, SOLVERS[name], { variant, maxIterations: 20, restarts: c.pose ? 1 : 0 }, {
     onStep: () => {
       const now = performance.now();
       worst = Math.max(worst, now - last);
@@ -69,9 +71,12 @@ function checkCase(name: SolverName, c: { chain: ChainDescription; seed: number;
 
 describe(`solver robustness on random chains and targets (${RUNS} cases per solver)`, () => {
   for (const name of SOLVER_NAMES) {
-    it(name, () => {
-      fc.assert(fc.property(arbCase(name), (c) => { checkCase(name, c); }), { numRuns: RUNS, seed: 20261213 });
-    }, LONG ? 3_600_000 : 60_000);
+    // (the analytic solver has one behaviour: it accepts a variant without effect)
+    for (const variant of name === 'analytic' ? ['lecture' as const] : (['lecture', 'enhanced'] as const)) {
+      it(name === 'analytic' ? name : `${name} (${variant})`, () => {
+        fc.assert(fc.property(arbCase(name, variant), (c) => { checkCase(name, variant, c); }), { numRuns: RUNS, seed: 20261213 });
+      }, LONG ? 3_600_000 : 60_000);
+    }
   }
 });
 
