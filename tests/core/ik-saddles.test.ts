@@ -12,13 +12,18 @@
  * FABRIK through leaveSaddle): every Jacobian method stalled at the start on all of these, FABRIK
  * on planar chains with the target between the last joint and the tip, CCD on spatial7 (folded flat,
  * 0.03–0.1 m short) and on snake100 with the target behind the root.
+ *
+ * The escape is a layer (saddleEscape): the lecture variant, the default, stands still there. The
+ * generated planar chains run the lecture variant with that one layer on; the shipped chains the
+ * enhanced variant (spatial7's CCD also needs the look-ahead, FABRIK on spatial7 and snake100 its
+ * joint-constrained passes).
  */
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { Skeleton } from '../../src/core/chain/skeleton';
 import { makeProblem } from '../../src/core/ik/goals';
 import { solve } from '../../src/core/ik/solve';
-import type { Solver } from '../../src/core/ik/types';
+import type { Solver, SolverOptions } from '../../src/core/ik/types';
 import { ccdSolver } from '../../src/core/ik/ccd';
 import { fabrikSolver } from '../../src/core/ik/fabrik';
 import { jacobianTransposeSolver } from '../../src/core/ik/jacobianTranspose';
@@ -31,11 +36,11 @@ const SOLVERS: readonly Solver[] = [ccdSolver, fabrikSolver, jacobianTransposeSo
 
 
 /** Solves from q = 0 toward t; returns the result and how many iterations the trace marks as a turn out of a saddle. */
-function fromStraight(sk: Skeleton, t: number[], solver: Solver) {
+function fromStraight(sk: Skeleton, t: number[], solver: Solver, options: Partial<SolverOptions>) {
   sk.q.fill(0);
   sk.forward();
   let saddles = 0;
-  const result = solve(makeProblem(sk, [{ position: t }]), solver, { maxIterations: 1000 }, {
+  const result = solve(makeProblem(sk, [{ position: t }]), solver, { ...options, maxIterations: 1000 }, {
     onStep: (trace) => { if (trace.saddle) saddles++; },
   });
   return { result, saddles };
@@ -48,7 +53,7 @@ const arbCase = fc.record({
 
 describe('saddles: the straight start with the target on its own line, within reach', () => {
   for (const solver of SOLVERS) {
-    it(`${solver.name} converges on generated planar chains (the target anywhere on the chain's line, root to tip)`, () => {
+    it(`${solver.name} with the saddle escape converges on generated planar chains (the target anywhere on the chain's line, root to tip)`, () => {
       let saddles = 0;
       fc.assert(fc.property(arbCase, ({ lengths, fraction }) => {
         const sk = new Skeleton(serialChain(lengths));
@@ -58,7 +63,7 @@ describe('saddles: the straight start with the target on its own line, within re
         const R = lengths.reduce((a, b) => a + b, 0), inner = Math.max(0, 2 * Math.max(...lengths) - R);
         fc.pre(R - inner > 0.2 * R);
         const d = inner + 0.05 * R + fraction * (R - inner - 0.1 * R);
-        const run = fromStraight(sk, [d, 0, 0], solver);
+        const run = fromStraight(sk, [d, 0, 0], solver, { saddleEscape: true });
         expect(run.result.status).toBe('converged');
         saddles += run.saddles;
       }), { numRuns: 60, seed: 99 });
@@ -69,13 +74,13 @@ describe('saddles: the straight start with the target on its own line, within re
   }
   for (const solver of SOLVERS) {
     for (const name of ['planar3', 'spatial7', 'snake100']) {
-      it(`${solver.name} on ${name}: the target on the straight chain's line, behind the root, at it, and on to the tip`, () => {
+      it(`${solver.name} on ${name} (enhanced): the target on the straight chain's line, behind the root, at it, and on to the tip`, () => {
         const sk = new Skeleton(loadChain(name));
         sk.q.fill(0);
         sk.forward();
         const tip = sk.effectorPosition(0, new Float64Array(3));
         for (const f of [-0.5, 0, 0.1, 0.25, 0.5, 0.9, 0.99]) {
-          const { result } = fromStraight(sk, [f * tip[0], f * tip[1], f * tip[2]], solver);
+          const { result } = fromStraight(sk, [f * tip[0], f * tip[1], f * tip[2]], solver, { variant: 'enhanced' });
           expect(result.status, `${f} of the way`).toBe('converged');
         }
       });
