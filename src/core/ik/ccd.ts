@@ -67,6 +67,7 @@ import { recordDistance } from './goals';
 import { leaveSaddleAfter } from './jacobianCommon';
 import { DEFAULT_OPTIONS, resetLayerTrace, type IkProblem, type Obstacle, type Solver, type SolverOptions, type StepTrace } from './types';
 import { lectureCcdSweep } from './lecture/ccd';
+import { extrapolate } from './layers/extrapolate';
 import { lectureStep } from './registry';
 import { Direction, Update, createCcdWorkspace, ensureUpdates, hasOrientation, loadGoals, recordOrientation, type CcdWorkspace } from './ccdWorkspace';
 
@@ -121,6 +122,7 @@ export function enhancedCcdSweep(problem: IkProblem, workspace: CcdWorkspace, op
   ws.wrap = options.limitWrap;
   loadGoals(problem, ws);
   if (ws.avoid) loadPoints(sk, ws);
+  if (options.ccdExtrapolate) ws.extrapolation.qStart.set(sk.q);
   // a single goal beyond reach: one plain sweep from the root to the tip (see "Unreachable targets")
   ws.reverse = reverseSweep(problem, ws, options);
   if (ws.reverse) {
@@ -151,6 +153,8 @@ export function enhancedCcdSweep(problem: IkProblem, workspace: CcdWorkspace, op
   if (!done) for (let u = start; u < end; u++) updateJoint(problem, ws, options, u);
   sk.forward();
   recordDistance(problem, trace, true);
+  // the extrapolation layer: a whole sweep that crawled is tried four times as long
+  if (options.ccdExtrapolate && start === 0 && end === ws.updateCount && trace.errorAfter > options.tolerance) extrapolate(problem, ws.extrapolation, trace);
   finishSweep(problem, ws, options, end);
   trace.substeps = start === 0 && end === ws.updateCount ? ws.substeps : ws.substeps.slice(start, end);
   return trace;
@@ -1096,7 +1100,7 @@ function distance(P: Float64Array, b: number, x: number, y: number, z: number): 
 
 export const ccdSolver: Solver = {
   name: 'ccd',
-  options: ['damping', 'overshoot', 'ccdLookahead', 'lookaheadMaxVariables', 'ccdReverseSweep', 'limitWrap', 'saddleEscape', 'obstacleAvoidance'],
+  options: ['damping', 'overshoot', 'ccdLookahead', 'lookaheadMaxVariables', 'ccdReverseSweep', 'ccdExtrapolate', 'limitWrap', 'saddleEscape', 'obstacleAvoidance'],
   createWorkspace: (problem) => createCcdWorkspace(problem),
   step: (problem, workspace, options) => ccdPartialSweep(problem, workspace as CcdWorkspace, options, Infinity),
 };

@@ -5,6 +5,7 @@
  */
 import { JointKind } from '../chain/skeleton';
 import type { SaddleScratch } from './jacobianCommon';
+import { createExtrapolation, type Extrapolation } from './layers/extrapolate';
 import { createLayerTrace, type CcdSubstep, type IkProblem, type StepTrace } from './types';
 
 /** How one joint update moves: a turn about an axis, a slide along one, a screw, or a ball joint. */
@@ -75,6 +76,8 @@ export interface CcdWorkspace {
   sums: { C: number; S: number; W: number; A: number };
   /** and four quaternions for a ball joint */
   quat: Float64Array;
+  /** the extrapolation layer's buffers (./layers/extrapolate.ts) */
+  extrapolation: Extrapolation;
 }
 
 export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
@@ -122,6 +125,7 @@ export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
     change: new Float64Array(2),
     sums: { C: 0, S: 0, W: 0, A: 0 },
     quat: new Float64Array(16),
+    extrapolation: createExtrapolation(sk),
   };
   buildUpdates(problem, ws);
   return ws;

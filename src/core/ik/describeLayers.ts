@@ -42,7 +42,7 @@ export function describeLayers(trace: StepTrace | null | undefined): LayerNote[]
   if (t.betterEnd > 0) note('limitWrap', `${t.betterEnd} ${t.betterEnd === 1 ? 'joint' : 'joints'} stopped at the better end of the allowed range`);
   if (t.obstacleCuts > 0) note('obstacleAvoidance', trace.solver === 'dls' ? `${t.obstacleCuts} link–sphere ${t.obstacleCuts === 1 ? 'pair' : 'pairs'} inside the margin pushed the links out` : `${t.obstacleCuts} ${t.obstacleCuts === 1 ? 'turn' : 'turns'} cut back to keep the links out of the spheres`);
   if (t.gapSwept) note('fabrikGapSweep', `the passes stalled: the effectors’ own sweep was kept, error ${m(t.plainError)} → ${m(after)}`);
-  if (t.extrapolated) note('fabrikExtrapolate', `the iteration’s change taken four times, error ${m(t.plainError)} → ${m(after)}`);
+  if (t.extrapolated) note(trace.solver === 'ccd' ? 'ccdExtrapolate' : 'fabrikExtrapolate', `the iteration’s change taken four times, error ${m(t.plainError)} → ${m(after)}`);
   if (t.saddle) note('saddleEscape', `no progress: turned along negative curvature, error ${m(t.saddleFrom)} → ${m(after)}`);
   return out;
 }

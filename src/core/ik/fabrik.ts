@@ -115,14 +115,11 @@ import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '..
 import { maxOrientationError, recordDistance } from './goals';
 import { leaveSaddleAfter, type SaddleScratch } from './jacobianCommon';
 import { DEFAULT_OPTIONS, createLayerTrace, resetLayerTrace, type IkProblem, type Solver, type SolverOptions, type StepTrace } from './types';
+import { createExtrapolation, extrapolate, restoreFrames, saveFrames, type Extrapolation } from './layers/extrapolate';
 import { createLectureFabrik, lectureFabrikStep, lectureFabrikSupport, type LectureFabrik } from './lecture/fabrik';
 
 /** Step 5 (see the top): an iteration that removed less than this share of the error gets the effectors' sweep. */
 const GAP = 0.1;
-/** Step 4 (see the top): how many times its own change of q an iteration tries... */
-const EXTEND = 4;
-/** ...when it removed less than this share of the error (a crawl; a faster iteration is kept as it is). */
-const CRAWL = 0.5;
 /** Points closer than this (metres) to a pivot, or to a hinge's axis line, cannot steer that joint. */
 const LEVER_EPSILON = 1e-9;
 /** How far towards the root the forward pass looks for a point a joint can move. */
@@ -164,18 +161,17 @@ export interface FabrikWorkspace {
   motion: Float64Array;
   /** 1 while the forward pass's pose is a configuration of the chain (no sub-base, no clamped ball) */
   exact: Uint8Array;
-  /** the joint variables at the start of the iteration and after its backward pass (step 4) */
+  /**
+   * Steps 4 and 5's buffers (./layers/extrapolate.ts): q at the iteration's start (step 5 starts
+   * there too) and after its two passes, the frames to put back when a try is not kept (copies cost
+   * far less than forward kinematics), the plain iteration's error
+   */
+  extrapolation: Extrapolation;
   qStart: Float64Array;
   qPlain: Float64Array;
-  /** the error after the two passes (step 4 or 5 keeps its try only if it ends below) */
-  plainError: Float64Array;
-  /**
-   * The skeleton's frames (joint, link, effector) at the iteration's start (step 5 starts there) and
-   * before a try of step 4 or 5 (put back if it is not kept): copies cost far less than forward
-   * kinematics (snake1000: ≈ 3 µs against ≈ 150 µs), and are the same numbers.
-   */
-  startFrames: Float64Array[];
   plainFrames: Float64Array[];
+  /** the skeleton's frames (joint, link, effector) at the iteration's start (step 5 starts there) */
+  startFrames: Float64Array[];
   trace: StepTrace;
   /** for an iteration that made no progress: the way out of a saddle (jacobianCommon.ts leaveSaddle) */
   saddle: SaddleScratch;
@@ -193,6 +189,7 @@ export function fabrikPointCount(skeleton: Skeleton): number {
 export function createFabrikWorkspace(problem: IkProblem): FabrikWorkspace {
   const sk = problem.skeleton, nJ = sk.jointCount, nE = sk.effectorCount;
   const nPoints = fabrikPointCount(sk);
+  const extrapolation = createExtrapolation(sk);
   const ws: FabrikWorkspace = {
     effectorGoal: new Int32Array(nE),
     active: new Uint8Array(nJ),
@@ -212,11 +209,11 @@ export function createFabrikWorkspace(problem: IkProblem): FabrikWorkspace {
     moved: new Float64Array(12 * nJ),
     motion: new Float64Array(16),
     exact: new Uint8Array(1),
-    qStart: new Float64Array(sk.dof),
-    qPlain: new Float64Array(sk.dof),
-    plainError: new Float64Array(1),
+    extrapolation: extrapolation,
+    qStart: extrapolation.qStart,
+    qPlain: extrapolation.qPlain,
+    plainFrames: extrapolation.frames,
     startFrames: [new Float64Array(16 * nJ), new Float64Array(16 * nJ), new Float64Array(16 * nE)],
-    plainFrames: [new Float64Array(16 * nJ), new Float64Array(16 * nJ), new Float64Array(16 * nE)],
     lecture: null,
     trace: {
       solver: 'fabrik', variant: 'lecture', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, saddle: false, layers: createLayerTrace(),
@@ -315,7 +312,7 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, optio
       trace.errorAfter = plainError;
     } else { layers.gapSwept = true; layers.plainError = plainError; }
   }
-  if (options.fabrikExtrapolate) extendStep(problem, ws);
+  if (options.fabrikExtrapolate) extrapolate(problem, ws.extrapolation, trace);
   // 6. still no progress: perhaps a saddle, such as the straight chain with its target on its own
   // line, which both passes leave collinear (jacobianCommon.ts leaveSaddleAfter)
   if (options.saddleEscape) {
@@ -342,62 +339,6 @@ function reachSweep(problem: IkProblem, ws: FabrikWorkspace): void {
   gatherSums(problem, ws, ws.refPoints, true);
   backwardPass(problem, ws);
 }
-
-/**
- * Step 4 tries another q and keeps it only if the goals' effectors end closer: holdPlain keeps the
- * iteration's q and error, keepIfCloser (after the try) puts them back unless the try is better.
- * (Step 5 does the same, written out in fabrikStep: it runs too rarely for V8 to optimise these two
- * there, and a function V8 has not optimised yet boxes every double it touches, which allocates.)
- */
-function holdPlain(sk: Skeleton, ws: FabrikWorkspace): void {
-  ws.qPlain.set(sk.q);
-  ws.plainError[0] = ws.trace.errorAfter;
-  saveFrames(sk, ws.plainFrames);
-}
-
-/** Keeps the try if the effectors ended closer than the plain iteration (returns true), else puts the plain one back. */
-function keepIfCloser(problem: IkProblem, ws: FabrikWorkspace): boolean {
-  const sk = problem.skeleton, trace = ws.trace;
-  recordDistance(problem, trace, true);
-  if (trace.errorAfter < ws.plainError[0]) return true;
-  // no better: back to the plain iteration, its q and its frames
-  sk.q.set(ws.qPlain);
-  restoreFrames(sk, ws.plainFrames);
-  trace.errorAfter = ws.plainError[0];
-  return false;
-}
-
-/** The skeleton's frames into `to` (joint, link, effector), and back (TypedArray.set: copies, no allocation). */
-function saveFrames(sk: Skeleton, to: Float64Array[]): void {
-  to[0].set(sk.jointFrame); to[1].set(sk.linkFrame); to[2].set(sk.effectorFrame);
-}
-
-function restoreFrames(sk: Skeleton, from: Float64Array[]): void {
-  sk.jointFrame.set(from[0]); sk.linkFrame.set(from[1]); sk.effectorFrame.set(from[2]);
-}
-
-/**
- * 4. The iteration's change of q taken EXTEND times (within the limits), kept if the goals' effectors
- * end closer (trace.errorAfter, the largest distance, falls), else the plain iteration. See the top.
- */
-function extendStep(problem: IkProblem, ws: FabrikWorkspace): void {
-  const sk = problem.skeleton, q = sk.q, q0 = ws.qStart, q1 = ws.qPlain, trace = ws.trace;
-  if (!(trace.errorAfter > 0) || !(trace.errorAfter > CRAWL * trace.errorBefore)) return;
-  holdPlain(sk, ws);
-  let moved = false;
-  for (let v = 0; v < sk.dof; v++) {
-    // (a variable the iteration left alone, e.g. a locked one, stays exactly as it is)
-    const d = q1[v] - q0[v];
-    const x = d === 0 ? q1[v] : Math.min(Math.max(q0[v] + EXTEND * d, sk.lower[v]), sk.upper[v]);
-    if (x !== q1[v]) moved = true;
-    q[v] = x;
-  }
-  if (!moved) return;
-  sk.forward();
-  const plainError = ws.plainError[0];
-  if (keepIfCloser(problem, ws)) { trace.layers!.extrapolated = true; trace.layers!.plainError = plainError; }
-}
-
 
 // ---------------------------------------------------------------------------------------------------
 // Rigid-motion helpers on 12-number transforms T = (R column-major, τ): x ↦ R·x + τ. Module scratch.

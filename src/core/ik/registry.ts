@@ -17,7 +17,7 @@ export const VARIANTS: readonly Variant[] = ['lecture', 'enhanced'];
 
 /** The option keys that are layers: improvements beyond the lecture's update, each switched on by name. */
 export type LayerKey =
-  | 'restarts' | 'ccdLookahead' | 'ccdReverseSweep' | 'limitWrap' | 'saddleEscape' | 'obstacleAvoidance'
+  | 'restarts' | 'ccdLookahead' | 'ccdReverseSweep' | 'ccdExtrapolate' | 'limitWrap' | 'saddleEscape' | 'obstacleAvoidance'
   | 'lineSearch' | 'newtonStretch' | 'limitBlocking' | 'adaptiveDamping' | 'maxStep' | 'clampDistance'
   | 'fabrikJointFit' | 'fabrikExtrapolate' | 'fabrikGapSweep';
 
@@ -48,7 +48,7 @@ export const SOLVER_INFO: Readonly<Record<SolverName, SolverInfo>> = {
   ccd: {
     name: 'ccd', label: 'Cyclic coordinate descent (CCD)', short: 'CCD', iterative: true,
     params: ['damping', 'overshoot'],
-    layers: ['ccdLookahead', 'ccdReverseSweep', 'limitWrap', 'saddleEscape', 'obstacleAvoidance', 'restarts'],
+    layers: ['ccdLookahead', 'ccdReverseSweep', 'ccdExtrapolate', 'limitWrap', 'saddleEscape', 'obstacleAvoidance', 'restarts'],
   },
   'jacobian-transpose': {
     name: 'jacobian-transpose', label: 'Jacobian transpose', short: 'Transpose', iterative: true,
@@ -146,6 +146,10 @@ export const OPTIONS: Readonly<Record<OptionKey, OptionSpec>> = specs([
     layer: { label: 'Root-to-tip sweep out of reach', help: 'A target beyond reach: sweep from the root to the tip, which keeps the chain straight as it turns toward the target.', off: false, on: true },
   },
   {
+    key: 'ccdExtrapolate', label: 'Longer steps where CCD crawls', help: '', ...ON_OFF,
+    layer: { label: 'Longer steps where CCD crawls', help: 'Where a sweep removed less than half of the error, try its change of the joints taken four times, and keep it if closer.', off: false, on: true },
+  },
+  {
     key: 'limitWrap', label: 'Wrap full-turn limits', help: '', ...ON_OFF,
     layer: { label: 'Wrap full-turn limits', help: 'A joint whose limits span a full turn goes round (±2π) instead of stopping at a limit; CCD stops at the better end of its range.', off: false, on: true },
   },
@@ -217,6 +221,7 @@ export const LAYER_KEYS = Object.keys(LAYERS) as LayerKey[];
 export const ENHANCED_PRESET: Readonly<Partial<SolverOptions>> = {
   ccdLookahead: true,
   ccdReverseSweep: true,
+  ccdExtrapolate: true,
   limitWrap: true,
   saddleEscape: true,
   obstacleAvoidance: true,

@@ -86,6 +86,8 @@ export interface SolverOptions {
   lookaheadMaxVariables: number;
   /** CCD: one goal beyond reach: sweep root to tip, which keeps a straight chain straight (./ccd.ts) */
   ccdReverseSweep: boolean;
+  /** CCD: where a sweep removed less than half of the error, try its change of q taken four times (./layers/extrapolate.ts) */
+  ccdExtrapolate: boolean;
   /** full-turn angles wrap by ±2π at their limits instead of stopping; CCD also stops at the better end of its range */
   limitWrap: boolean;
   /** after an iteration that made no progress, turn along a direction of negative curvature (./layers/saddleEscape.ts) */
@@ -144,6 +146,7 @@ export const DEFAULT_OPTIONS: Readonly<SolverOptions> = {
   ccdLookahead: false,
   lookaheadMaxVariables: 32,
   ccdReverseSweep: false,
+  ccdExtrapolate: false,
   limitWrap: false,
   saddleEscape: false,
   obstacleAvoidance: false,

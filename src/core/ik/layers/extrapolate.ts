@@ -1,0 +1,80 @@
+/**
+ * The extrapolation layers, CCD's `ccdExtrapolate` and FABRIK's `fabrikExtrapolate`: where an
+ * iteration removed less than half of the error (a crawl), its change of the joint variables is tried
+ * EXTEND times as long (within the limits), and kept only if the goals' effectors end closer.
+ *
+ * Both methods crawl the same way where the problem is badly conditioned: CCD is coordinate descent,
+ * and each joint can only fix what the joints after it leave; FABRIK alternates two projections that
+ * meet at a small angle near full stretch. Each iteration then moves a little of the way, always the
+ * same way, so a longer step along the iteration's own direction (an over-relaxation) saves many of
+ * them. It never makes an iteration worse: a try that is not closer is undone.
+ */
+import type { Skeleton } from '../../chain/skeleton';
+import { recordDistance } from '../goals';
+import type { IkProblem, StepTrace } from '../types';
+
+/** How many times its own change of q an iteration tries… */
+export const EXTEND = 4;
+/** …when it removed less than this share of the error. */
+export const CRAWL = 0.5;
+
+/** The layer's buffers: q at the iteration's start and after it, and the frames to put back (joint, link, effector). */
+export interface Extrapolation {
+  readonly qStart: Float64Array;
+  readonly qPlain: Float64Array;
+  readonly frames: Float64Array[];
+  /** the plain iteration's error (a typed array keeps it unboxed) */
+  readonly plainError: Float64Array;
+}
+
+export function createExtrapolation(sk: Skeleton): Extrapolation {
+  return {
+    qStart: new Float64Array(sk.dof), qPlain: new Float64Array(sk.dof),
+    frames: [new Float64Array(16 * sk.jointCount), new Float64Array(16 * sk.jointCount), new Float64Array(16 * sk.effectorCount)],
+    plainError: new Float64Array(1),
+  };
+}
+
+/** The skeleton's frames into `to` (joint, link, effector), and back (TypedArray.set copies: cheaper than forward kinematics). */
+export function saveFrames(sk: Skeleton, to: Float64Array[]): void {
+  to[0].set(sk.jointFrame); to[1].set(sk.linkFrame); to[2].set(sk.effectorFrame);
+}
+
+export function restoreFrames(sk: Skeleton, from: Float64Array[]): void {
+  sk.jointFrame.set(from[0]); sk.linkFrame.set(from[1]); sk.effectorFrame.set(from[2]);
+}
+
+/**
+ * After an iteration from x.qStart to the skeleton's q (frames current, trace.errorBefore and
+ * errorAfter set): if it crawled, tries q₀ + EXTEND·(q − q₀) within the limits and keeps it if the
+ * effectors end closer (then trace.errorAfter is the new error, trace.layers says so, and this returns
+ * true); else the iteration's result stays, frames and all.
+ */
+export function extrapolate(problem: IkProblem, x: Extrapolation, trace: StepTrace): boolean {
+  const sk = problem.skeleton, q = sk.q, q0 = x.qStart, q1 = x.qPlain;
+  if (!(trace.errorAfter > 0) || !(trace.errorAfter > CRAWL * trace.errorBefore)) return false;
+  q1.set(q);
+  x.plainError[0] = trace.errorAfter;
+  saveFrames(sk, x.frames);
+  let moved = false;
+  for (let v = 0; v < sk.dof; v++) {
+    // (a variable the iteration left alone, e.g. a locked one, stays exactly as it is)
+    const d = q1[v] - q0[v];
+    const value = d === 0 ? q1[v] : Math.min(Math.max(q0[v] + EXTEND * d, sk.lower[v]), sk.upper[v]);
+    if (value !== q1[v]) moved = true;
+    q[v] = value;
+  }
+  if (!moved) return false;
+  sk.forward();
+  recordDistance(problem, trace, true);
+  if (trace.errorAfter < x.plainError[0]) {
+    trace.layers!.extrapolated = true;
+    trace.layers!.plainError = x.plainError[0];
+    return true;
+  }
+  // no closer: back to the plain iteration, its q and its frames
+  q.set(q1);
+  restoreFrames(sk, x.frames);
+  trace.errorAfter = x.plainError[0];
+  return false;
+}
