@@ -6,17 +6,19 @@
  */
 import type { ChainWidgetConfig, PanelName } from '../app/types';
 import type { SolverName, SolverOptions } from '../core/ik/types';
-import { SOLVER_OPTION_SETTINGS, type WidgetConfig } from './widgetTypes';
+import type { WidgetConfig } from './widgetTypes';
+import { SOLVER_OPTION_SETTINGS, optionFromJson } from './solverSettings';
 
 /**
- * Solver options given as widget settings (damping=0.2 …). With `plainCcd`, CCD is the lecture's
- * plain rule (Lander 1998: each joint turns the effector towards the target) unless the lesson asks
- * for the core's look-ahead with ccdLookahead=true.
+ * Solver options given as widget settings (damping=0.2, variant=enhanced, ccdLookahead=true …). The
+ * widget runs the core's defaults, the lecture variant, for every option not given.
  */
-export function optionsFrom(config: WidgetConfig, plainCcd = false): Partial<SolverOptions> {
-  const options: Record<string, unknown> = plainCcd ? { ccdLookahead: false } : {};
-  for (const key of Object.keys(SOLVER_OPTION_SETTINGS)) if (config[key] !== undefined) options[key] = config[key];
-  if (options.elbow !== undefined) options.elbow = Number(options.elbow) < 0 ? -1 : 1;
+export function optionsFrom(config: WidgetConfig): Partial<SolverOptions> {
+  const options: Record<string, unknown> = {};
+  for (const key of Object.keys(SOLVER_OPTION_SETTINGS)) {
+    const value = optionFromJson(key, config[key]);
+    if (value !== undefined) options[key] = value;
+  }
   return options as Partial<SolverOptions>;
 }
 
@@ -31,12 +33,13 @@ export function chainWidgetConfig(config: WidgetConfig): ChainWidgetConfig {
   if (target) cfg.target = [target[0], target[1] ?? 0, target[2] ?? 0];
   const q = nums(config.q);
   if (q) cfg.q = q;
-  const options = optionsFrom(config);
+  const { variant, ...options } = optionsFrom(config);
+  if (variant) cfg.variant = variant;
   if (Object.keys(options).length) cfg.options = options;
   const panels = strs(config.panels);
   if (panels) cfg.panels = panels as PanelName[];
   const race = strs(config.race);
-  if (race) cfg.race = race as SolverName[];
+  if (race) cfg.race = race as ChainWidgetConfig['race'];
   if (typeof config.obstacles === 'boolean') cfg.obstacles = config.obstacles;
   if (typeof config.height === 'number') cfg.height = config.height;
   return cfg;

@@ -14,6 +14,8 @@
  *   solvers   a comma-separated list of solver names
  *   enum:a|b  one of the listed words
  */
+import { SOLVER_OPTION_SETTINGS } from './solverSettings';
+
 export type SettingKind = 'number' | 'numbers' | 'string' | 'list' | 'bool' | 'chain' | 'solver' | 'solvers' | `enum:${string}`;
 
 export interface WidgetSpec {
@@ -30,23 +32,12 @@ export interface WidgetSpec {
   heavy?: boolean;
 }
 
-/** Solver options a chain-type widget may set directly as settings (see src/core/ik/types.ts). */
-export const SOLVER_OPTION_SETTINGS: Record<string, SettingKind> = {
-  maxIterations: 'number',
-  tolerance: 'number',
-  damping: 'number',
-  overshoot: 'number',
-  alphaMode: 'enum:optimal|fixed',
-  alpha: 'number',
-  maxStep: 'number',
-  cutoff: 'number',
-  lambda: 'number',
-  clampDistance: 'number',
-  gammaMax: 'number',
-  elbow: 'number',
-  /** CCD: the core's one-joint look-ahead; the lessons' CCD is the lecture's plain rule unless this is true */
-  ccdLookahead: 'bool',
-};
+/**
+ * Solver options a chain-type widget may set directly as settings: every option of the core's
+ * registry by its name (src/core/ik/registry.ts OPTIONS), `variant=lecture|enhanced` and each layer
+ * among them. Widgets run the lecture variant unless the lesson sets a variant or a layer.
+ */
+export { SOLVER_OPTION_SETTINGS };
 
 const common: Record<string, SettingKind> = { id: 'string', height: 'number', label: 'string' };
 
@@ -131,7 +122,7 @@ export const WIDGETS: Record<string, WidgetSpec> = {
     label: 'Solver race',
     summary: 'Several solvers (or one solver with different options) on the same problem: error against iteration, and the pose at any iteration.',
     outputs: ['it1', 'it2', 'it3', 'it4', 'it5', 'it6', 'it7', 'it8'],
-    settings: { ...common, chain: 'chain', target: 'numbers', q: 'numbers', entries: 'string', iterations: 'number', plane: 'enum:xy|xz|yz' },
+    settings: { ...common, chain: 'chain', target: 'numbers', q: 'numbers', entries: 'string', iterations: 'number', plane: 'enum:xy|xz|yz', vary: 'string' },
     required: ['chain', 'entries'],
   },
   jacobian: {

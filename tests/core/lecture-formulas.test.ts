@@ -17,7 +17,11 @@ import { jacobianTransposeSolver } from '../../src/core/ik/jacobianTranspose';
 import { ccdPartialSweep, ccdSolver, createCcdWorkspace } from '../../src/core/ik/ccd';
 import { makeProblem } from '../../src/core/ik/goals';
 import { withDefaults } from '../../src/core/ik/solve';
-import { dampedLeastSquaresStep, pseudoInverseStep, rightInverseStep, selectRows, slidePseudoInverseStep, svdOf, transposeStep, vectorNorm } from '../../src/lessons/model/inverses';
+import { rightInverseStep, selectRows, slidePseudoInverseStep, svdOf, vectorNorm } from '../../src/lessons/model/inverses';
+import { transposeDelta } from '../../src/core/ik/lecture/transpose';
+import { pseudoInverseDelta } from '../../src/core/ik/lecture/pseudoInverse';
+import { dlsDelta } from '../../src/core/ik/lecture/dls';
+import { lectureStep } from '../../src/core/ik/registry';
 import { IkLoop } from '../../src/lessons/model/ikLoop';
 import { twoLinkChain } from '../../src/lessons/widgets/chainBuilders';
 import { loadChain } from '../helpers/chains';
@@ -28,6 +32,24 @@ const angle = finite(-Math.PI, Math.PI);
 
 function jacobianOf(sk: Skeleton, rows = 3): Float64Array {
   return analyticJacobian(sk, [0], rows as 3 | 6, new Float64Array(rows * sk.dof));
+}
+
+// the core's lecture formulas (src/core/ik/lecture/), called on a given J (m×n) and e, with fresh scratch
+/** Δθ = αJᵀe with Buss's α (transpose.ts) */
+function transposeStep(J: Float64Array, m: number, n: number, e: Float64Array): { dq: Float64Array; alpha: number } {
+  const dq = new Float64Array(n);
+  const alpha = transposeDelta(dq, J, e, m, n, new Float64Array(m));
+  return { dq, alpha };
+}
+/** Δθ = J†e through the SVD, σ ≤ cutoff·σ_max dropped (pseudoInverse.ts) */
+function pseudoInverseStep(J: Float64Array, m: number, n: number, e: Float64Array, cutoff = 1e-12): Float64Array {
+  return pseudoInverseDelta(new Float64Array(n), J, e, m, n, createSvdWorkspace(m, n), cutoff);
+}
+/** Δθ = Jᵀ(JJᵀ + λ²I)⁻¹e (dls.ts) */
+function dampedLeastSquaresStep(J: Float64Array, m: number, n: number, e: Float64Array, lambda: number): Float64Array {
+  const dq = new Float64Array(n);
+  expect(dlsDelta(dq, J, e, m, n, lambda, new Float64Array(m * m), new Float64Array(m * m), new Float64Array(m))).toBe(true);
+  return dq;
 }
 
 // ───────────────────────── slide "Kinematic equations of motion" ─────────────────────────
@@ -246,7 +268,12 @@ describe('slide "Analytical solution (geometric)"', () => {
 // ───────────────────────── slides "Cyclic Coordinate Descent" and "CCD - Optimisation/modification" ─────────────────────────
 
 describe('slides "Cyclic Coordinate Descent" and "CCD - Optimisation/modification" (lesson 6)', () => {
-  const plain = (extra: Partial<Parameters<typeof withDefaults>[0]> = {}) => withDefaults({ ccdLookahead: false, ...extra });
+  // the core's default: the lecture variant, whose CCD step is the lecture file's rule (every layer off)
+  const plain = (extra: Partial<Parameters<typeof withDefaults>[0]> = {}) => {
+    const options = withDefaults(extra);
+    expect(lectureStep('ccd', options)).toBe(true);
+    return options;
+  };
   const target = fc.tuple(finite(-2.5, 2.5), finite(-2.5, 2.5)).filter(([x, y]) => Math.hypot(x, y) > 0.2);
 
   it('each update turns joint i by Δθ = atan2(aᵢ·(r × d), r·d), r = p − oᵢ, d = t − oᵢ, which puts p on the line from oᵢ to t', () => {
@@ -433,7 +460,8 @@ describe('slides "Inverting the Jacobian"', () => {
     // the core's solver reports the same α on its first step (planar2, lesson 8's exercise)
     const sk = pose('planar2', [0.3, 0.6]);
     const problem = makeProblem(sk, [{ position: [0.8, 1.2, 0] }]);
-    const options = withDefaults({ maxStep: Infinity });
+    const options = withDefaults({}); // the lecture variant: Δθ = αJᵀe, nothing else
+    expect(lectureStep('jacobian-transpose', options)).toBe(true);
     const J = selectRows(jacobianOf(sk), 2, [0, 1]);
     const e = Float64Array.from([0.8 - sk.effectorFrame[12], 1.2 - sk.effectorFrame[13]]);
     const expected = transposeStep(J, 2, 2, e).alpha;

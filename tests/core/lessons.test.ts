@@ -13,11 +13,14 @@ import { chainLibrary } from '../../src/lessons/build/chains';
 import { parseAttributes, parseNumberWithPi, parseNumberList } from '../../src/lessons/build/attributes';
 import { numericAnswerIsRight, parseTypedNumber } from '../../src/lessons/exerciseTypes';
 import { parseProgress } from '../../src/lessons/runtime/progress';
-import { parseRaceEntries } from '../../src/lessons/raceEntries';
+import { parseRaceEntries, parseRaceVary } from '../../src/lessons/raceEntries';
+import { variantCaption } from '../../src/lessons/solverSettings';
+import { optionsFrom } from '../../src/lessons/chainConfig';
+import { variantOf } from '../../src/core/ik/registry';
 import { CONTENT_SECURITY_POLICY } from '../../src/lessons/build/page';
 import { Skeleton } from '../../src/core/chain/skeleton';
 import { makeProblem } from '../../src/core/ik/goals';
-import { solve } from '../../src/core/ik/solve';
+import { solve, withDefaults } from '../../src/core/ik/solve';
 import { ccdSolver } from '../../src/core/ik/ccd';
 import { dlsSolver } from '../../src/core/ik/dls';
 import { jacobianTransposeSolver } from '../../src/core/ik/jacobianTranspose';
@@ -34,7 +37,7 @@ const toDeg = (x: number) => (x * 180) / Math.PI;
 function solveFrom(chain: string, q: number[], target: number[], solver: Solver, options: Partial<SolverOptions> = {}) {
   const sk = chains.skeleton(chain);
   sk.setQ(q);
-  const result = solve(makeProblem(sk, [{ position: [target[0], target[1], 0] }]), solver, { ccdLookahead: false, ...options });
+  const result = solve(makeProblem(sk, [{ position: [target[0], target[1], 0] }]), solver, options); // the core's default: the lecture variant
   return { sk, result };
 }
 
@@ -291,14 +294,57 @@ describe('pieces', () => {
     }
   });
 
-  it('parses race entries, with the plain CCD rule unless asked otherwise', () => {
-    const entries = parseRaceEntries("ccd; ccd damping=0.2 label='damped'; dls lambda=0.3; ccd ccdLookahead=true");
-    expect(entries.map((e) => e.solver)).toEqual(['ccd', 'ccd', 'dls', 'ccd']);
-    expect(entries[0].options).toEqual({ ccdLookahead: false });
+  it('parses race entries: the lecture variant unless an entry names a variant or a layer; every registry option by its name', () => {
+    const entries = parseRaceEntries("ccd; ccd damping=0.2 label='damped'; dls lambda=0.3; ccd ccdLookahead=true; dls variant=enhanced; jacobian-transpose maxStep=off alphaMode=fixed alpha=0.2");
+    expect(entries.map((e) => e.solver)).toEqual(['ccd', 'ccd', 'dls', 'ccd', 'dls', 'jacobian-transpose']);
+    expect(entries[0].options).toEqual({});
+    expect(variantOf('ccd', withDefaults(entries[0].options))).toBe('lecture');
     expect(parseRaceEntries('ccd locked=j1,j2')[0]).toMatchObject({ locked: ['j1', 'j2'], label: 'CCD, j1,j2 locked' });
-    expect(entries[1]).toMatchObject({ label: 'damped', options: { damping: 0.2, ccdLookahead: false } });
+    expect(entries[1]).toMatchObject({ label: 'damped', options: { damping: 0.2 } });
     expect(entries[2].options).toEqual({ lambda: 0.3 });
-    expect(entries[3].options).toEqual({ ccdLookahead: true });
+    expect(entries[3]).toMatchObject({ label: 'CCD, look-ahead', options: { ccdLookahead: true } });
+    expect(variantOf('ccd', withDefaults(entries[3].options))).toBe('custom');
+    expect(entries[4].options).toEqual({ variant: 'enhanced' });
+    expect(variantOf('dls', withDefaults(entries[4].options))).toBe('enhanced');
+    expect(entries[5].options).toEqual({ maxStep: Infinity, alphaMode: 'fixed', alpha: 0.2 });
     expect(() => parseRaceEntries('ccd speed=3')).toThrow(/no option "speed"/);
+    expect(() => parseRaceEntries('ccd lambda=0.3')).toThrow(/CCD has no option lambda/);
+    expect(() => parseRaceEntries('dls lambda=-1')).toThrow(/Damping λ must be at least 0/);
+    expect(() => parseRaceEntries('ccd ccdLookahead=yes')).toThrow(/true or false/);
+    expect(() => parseRaceEntries('dls variant=fast')).toThrow(/one of lecture, enhanced/);
+    expect(() => parseRaceEntries('jacobian-transpose alphaMode=best')).toThrow(/one of optimal, fixed/);
+  });
+
+  it('a race’s vary slider names a numeric option, a range, and the entries that set it', () => {
+    const entries = parseRaceEntries("pseudo-inverse; dls lambda=0.3 label='DLS'; dls lambda=1");
+    expect(parseRaceVary('lambda 0.02 1', entries)).toEqual({ key: 'lambda', min: 0.02, max: 1, step: 0.0098, entries: [1, 2] });
+    expect(parseRaceVary('lambda 0 2 0.05', entries).step).toBe(0.05);
+    expect(() => parseRaceVary('cutoff 0 0.5', entries)).toThrow(/no entry sets cutoff/);
+    expect(() => parseRaceVary('alphaMode 0 1', entries)).toThrow(/numeric solver option/);
+    expect(() => parseRaceVary('lambda 1 0.5', entries)).toThrow(/smallest first/);
+    expect(() => parseRaceVary('lambda -1 1', entries)).toThrow(/at least 0/);
+  });
+
+  it('says which variant a widget runs', () => {
+    expect(variantCaption('ccd', withDefaults({}))).toBe('lecture variant');
+    expect(variantCaption('ccd', withDefaults({ ccdLookahead: true }))).toBe('lecture variant + look-ahead');
+    expect(variantCaption('dls', withDefaults({ variant: 'enhanced' }))).toBe('enhanced variant: every layer on');
+    expect(variantCaption('dls', withDefaults({ variant: 'enhanced', lineSearch: false }))).toBe('enhanced variant without line search');
+    expect(variantCaption('jacobian-transpose', withDefaults({ maxStep: 0.5 }))).toBe('lecture variant + step clamp (0.5)');
+    expect(variantCaption('analytic', withDefaults({}))).toMatch(/no variants/);
+  });
+
+  it('widget settings take solver options by their registry names, checked for the widget’s solver', () => {
+    const compile = (body: string) => compileLesson('lessons/test.md', `---\ntitle: T\norder: 1\nsummary: A test lesson for the widget settings.\n---\n\n${body}`, chains);
+    const config = (body: string) => compile(body).widgets[0].config;
+    expect(config('::: widget ik2d chain=planar3 solver=ccd ccdLookahead=true\n:::')).toMatchObject({ ccdLookahead: true });
+    expect(config('::: widget ik2d chain=planar3 solver=dls variant=enhanced maxStep=off\n:::')).toMatchObject({ variant: 'enhanced', maxStep: 'off' });
+    expect(optionsFrom({ variant: 'enhanced', maxStep: 'off', lambda: 0.2 })).toEqual({ variant: 'enhanced', maxStep: Infinity, lambda: 0.2 });
+    expect(optionsFrom({})).toEqual({});
+    expect(() => compile('::: widget ik2d chain=planar3 solver=ccd lambda=0.3\n:::')).toThrow(/test\.md:7: widget ik2d: CCD has no option lambda/);
+    expect(() => compile('::: widget ik2d chain=planar3 solver=dls lambda=-2\n:::')).toThrow(/Damping λ must be at least 0/);
+    expect(() => compile('::: widget chain chain=planar3 race=ccd,dls:fast\n:::')).toThrow(/ccd:lecture|dls:lecture/);
+    expect(config('::: widget chain chain=planar3 race=ccd,dls:enhanced lambda=0.2\n:::')).toMatchObject({ race: ['ccd', 'dls:enhanced'], lambda: 0.2 });
+    expect(() => compile('::: widget race chain=planar3 entries="dls lambda=0.3" vary="lambda 0.02"\n:::')).toThrow(/widget race: vary/);
   });
 });

@@ -1,40 +1,90 @@
 /**
- * Exercise answers that run a solver (build time). The solvers come from the core's registry.
+ * Exercise answers that run a solver (build time). The solvers come from the core's registry, and
+ * run the lecture variant (the core's default) unless an answer names `variant=enhanced` or a layer:
+ * every option of src/core/ik/registry.ts OPTIONS is accepted by its name.
  */
 import { SOLVERS } from './solverRegistry';
 import { makeProblem } from '../../core/ik/goals';
 import { solve, withDefaults } from '../../core/ik/solve';
 import { wrapAngle } from '../../core/ik/analytic';
-import type { SolverName, SolverOptions } from '../../core/ik/types';
+import type { IkProblem, Solver, SolverName, SolverOptions } from '../../core/ik/types';
 import { parseAttributes } from './attributes';
 import type { ChainLibrary } from './chains';
 import { AnswerError, type Args, type Computation } from './answerTypes';
 import { num, nums } from './answerArgs';
 import { IkLoop, type LoopMethod, type LoopSign } from '../model/ikLoop';
+import { isSolverOption, parseOptionValue } from '../solverSettings';
 
+/** The solver options among an answer's arguments (variant, lambda, ccdLookahead, …), checked by the registry. */
 function solverOptions(args: Args): Partial<SolverOptions> {
-  // the lecture's plain CCD unless ccdLookahead=true is asked for
-  const options: Partial<SolverOptions> = { ccdLookahead: args.ccdLookahead === 'true' };
-  for (const key of ['maxIterations', 'tolerance', 'damping', 'overshoot', 'alpha', 'maxStep', 'cutoff', 'lambda', 'clampDistance', 'gammaMax'] as const) {
-    if (args[key] !== undefined) options[key] = num(args, key);
+  const options: Record<string, unknown> = {};
+  for (const [key, raw] of Object.entries(args)) {
+    if (!isSolverOption(key)) continue;
+    try { options[key] = parseOptionValue(key, raw); } catch (error) { throw new AnswerError((error as Error).message); }
   }
-  if (args.alphaMode) options.alphaMode = args.alphaMode as SolverOptions['alphaMode'];
-  if (args.elbow) options.elbow = num(args, 'elbow') < 0 ? -1 : 1;
-  return options;
+  return options as Partial<SolverOptions>;
+}
+
+function solverNamed(name: string): Solver {
+  const solver = SOLVERS[name as SolverName];
+  if (!solver) throw new AnswerError(`unknown or unavailable solver ${name} (available: ${Object.keys(SOLVERS).join(', ')})`);
+  return solver;
+}
+
+/** The problem of an answer: a preset chain at q, one position target. */
+function problemOf(args: Args, chains: ChainLibrary): IkProblem {
+  const sk = chains.skeleton(args.chain ?? 'planar2');
+  if (args.q) sk.setQ(nums(args, 'q'));
+  sk.clampToLimits(); sk.forward();
+  const target = nums(args, 'target');
+  while (target.length < 3) target.push(0);
+  return makeProblem(sk, [{ position: target }]);
 }
 
 /** Runs a solver from q to target on a preset chain; returns the skeleton afterwards and the result. */
 function runSolver(args: Args, chains: ChainLibrary) {
-  const sk = chains.skeleton(args.chain ?? 'planar2');
-  if (args.q) sk.setQ(nums(args, 'q'));
-  const target = nums(args, 'target');
-  while (target.length < 3) target.push(0);
-  const solverName = (args.solver ?? 'ccd') as SolverName;
-  const solver = SOLVERS[solverName];
-  if (!solver) throw new AnswerError(`unknown or unavailable solver ${solverName} (available: ${Object.keys(SOLVERS).join(', ')})`);
-  const problem = makeProblem(sk, [{ position: target }]);
-  const result = solve(problem, solver, solverOptions(args));
-  return { sk, result };
+  const problem = problemOf(args, chains);
+  const result = solve(problem, solverNamed(args.solver ?? 'ccd'), solverOptions(args));
+  return { sk: problem.skeleton, result };
+}
+
+/** A joint moving less than this in an iteration (radians, or metres for a slide) counts as still. */
+export const STILL = 1e-3;
+
+/**
+ * Steps a solver `iterations` times (no stopping rule: a race's view) and returns the last
+ * iteration in which some joint variable changed by more than STILL, 0 if none did: after it, the
+ * pose stands still. A pose that flips between two mirror images every iteration never stands still,
+ * even when its error does not change.
+ */
+function lastMove(args: Args, chains: ChainLibrary, iterations: number): number {
+  const problem = problemOf(args, chains);
+  const solver = solverNamed(args.solver ?? 'ccd');
+  const options = withDefaults(solverOptions(args));
+  const ws = solver.createWorkspace(problem, options);
+  const sk = problem.skeleton;
+  const before = Float64Array.from(sk.q);
+  let last = 0;
+  for (let i = 1; i <= iterations; i++) {
+    solver.step(problem, ws, options);
+    let change = 0;
+    for (let v = 0; v < sk.dof; v++) change = Math.max(change, Math.abs(sk.q[v] - before[v]));
+    before.set(sk.q);
+    if (change > STILL) last = i;
+  }
+  return last;
+}
+
+/** The entries a=, b=, c=, d= of a comparison, each "solver key=value …" over the shared arguments (chain, q, target, common options). */
+function entriesOf(args: Args): [string, Args][] {
+  const keys = ['a', 'b', 'c', 'd'].filter((k) => args[k] !== undefined);
+  if (keys.length < 2) throw new AnswerError('compare at least two settings: a="solver key=value" b="solver key=value" (c=, d= optional)');
+  return keys.map((k) => {
+    const { positional, named } = parseAttributes(args[k]);
+    const shared: Args = { ...args };
+    for (const other of ['a', 'b', 'c', 'd']) delete shared[other];
+    return [k, { ...shared, ...named, solver: positional[0] ?? 'ccd' }];
+  });
 }
 
 export const SOLVER_COMPUTATIONS: Record<string, Computation> = {
@@ -54,14 +104,9 @@ export const SOLVER_COMPUTATIONS: Record<string, Computation> = {
   alpha: {
     summary: 'Buss’s optimal α of the first Jacobian-transpose step: chain= q= target=',
     run: (args, chains) => {
-      const sk = chains.skeleton(args.chain ?? 'planar2');
-      if (args.q) sk.setQ(nums(args, 'q'));
-      const target = nums(args, 'target');
-      while (target.length < 3) target.push(0);
-      const solver = SOLVERS['jacobian-transpose'];
-      if (!solver) throw new AnswerError('the transpose solver is not available');
-      const problem = makeProblem(sk, [{ position: target }]);
-      const options = withDefaults({ maxStep: Infinity });
+      const problem = problemOf(args, chains);
+      const solver = solverNamed('jacobian-transpose');
+      const options = withDefaults({}); // the lecture variant: Δθ = αJᵀe with Buss's α, nothing else
       const trace = solver.step(problem, solver.createWorkspace(problem, options), options);
       const alpha = trace.jacobian?.alpha;
       if (alpha === undefined) throw new AnswerError('the step reported no α');
@@ -85,16 +130,45 @@ export const SOLVER_COMPUTATIONS: Record<string, Computation> = {
     },
   },
   faster: {
-    summary: 'which of two solver settings converges in fewer iterations: chain= q= target= a="solver key=value" b="solver key=value" → "a" or "b"',
+    summary: 'which of two to four solver settings gets there first: chain= q= target= a="solver key=value" b="…" [c="…" d="…"] [by=converge|settle iterations=N] → "a", "b", … (by=converge, the default: the fewest iterations to 1 mm; by=settle: the earliest iteration after which no joint moves more than 1 mrad, within N = 100 iterations)',
     run: (args, chains) => {
-      const count = (entry: string) => {
-        const { positional, named } = parseAttributes(entry);
-        const { result } = runSolver({ ...args, ...named, solver: positional[0] ?? 'ccd' }, chains);
-        return result.status === 'converged' ? result.iterations : Infinity;
-      };
-      const a = count(args.a), b = count(args.b);
-      if (a === b) throw new AnswerError('both take the same number of iterations: not a good question');
-      return a < b ? 'a' : 'b';
+      const by = args.by ?? 'converge';
+      if (by !== 'converge' && by !== 'settle') throw new AnswerError('by is converge or settle');
+      const iterations = args.iterations ? num(args, 'iterations') : 100;
+      const counts = entriesOf(args).map(([key, entry]) => {
+        if (by === 'settle') {
+          const last = lastMove(entry, chains, iterations);
+          return [key, last < iterations ? last : Infinity] as const;
+        }
+        const { result } = runSolver(entry, chains);
+        return [key, result.status === 'converged' ? result.iterations : Infinity] as const;
+      });
+      const best = Math.min(...counts.map(([, n]) => n));
+      const winners = counts.filter(([, n]) => n === best);
+      if (best === Infinity) throw new AnswerError(`none of them ${by === 'settle' ? `stands still within ${iterations} iterations` : 'converges'}: not a good question`);
+      if (winners.length > 1) throw new AnswerError(`${winners.map(([k]) => k).join(' and ')} take the same number of iterations: not a good question`);
+      return winners[0][0];
+    },
+  },
+  steady: {
+    summary: 'whether a solver’s pose comes to rest: chain= q= target= solver= [options] iterations=N (default 40) → "settles" (no joint moves more than 1 mrad in the last half of the N iterations) or "jitters"',
+    run: (args, chains) => {
+      const iterations = args.iterations ? num(args, 'iterations') : 40;
+      return lastMove(args, chains, iterations) <= iterations / 2 ? 'settles' : 'jitters';
+    },
+  },
+  'first-sweep': {
+    summary: 'the joint that turns the most (or the least) in CCD’s first sweep: chain= q= target= [options] out=most|least → that joint’s name',
+    run: (args, chains) => {
+      const problem = problemOf(args, chains);
+      const solver = solverNamed('ccd');
+      const options = withDefaults(solverOptions(args));
+      const trace = solver.step(problem, solver.createWorkspace(problem, options), options);
+      const turns = trace.substeps ?? [];
+      if (turns.length === 0) throw new AnswerError('the sweep turned no joint');
+      const sorted = [...turns].sort((x, y) => Math.abs(y.angle) - Math.abs(x.angle));
+      const chosen = (args.out ?? 'most') === 'least' ? sorted[sorted.length - 1] : sorted[0];
+      return problem.skeleton.jointNames[chosen.joint];
     },
   },
 };

@@ -12,9 +12,12 @@ import { parseNumberList, parseNumberWithPi } from './attributes';
 import { computeAnswer } from './answers';
 import type { ChainLibrary } from './chains';
 import { liveNames } from './math';
-import { parseRaceEntries } from '../raceEntries';
+import { parseRaceEntries, parseRaceVary } from '../raceEntries';
+import { checkOptionsFor, isSolverOption, optionToJson, parseOptionValue } from '../solverSettings';
+import type { SolverName, Variant } from '../../core/ik/types';
+import { SOLVER_NAMES_IN_MENU_ORDER, VARIANTS } from '../../core/ik/registry';
 
-const SOLVER_NAMES = ['analytic', 'ccd', 'jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls', 'fabrik'];
+const SOLVER_NAMES: readonly string[] = SOLVER_NAMES_IN_MENU_ORDER;
 
 export interface CompiledWidget { type: string; id: string; config: WidgetConfig; heavy: boolean }
 
@@ -106,8 +109,13 @@ function convertSetting(kind: SettingKind, key: string, raw: string, chains: Cha
   if (kind === 'chain') return chains.names.includes(raw) ? raw : fail(`no such chain preset (there are ${chains.names.join(', ')})`);
   if (kind === 'solver') return SOLVER_NAMES.includes(raw) ? raw : fail(`no such solver (there are ${SOLVER_NAMES.join(', ')})`);
   if (kind === 'solvers') {
+    // each a solver name, or (a chain widget's race) a solver and the variant its lane runs: ccd:enhanced
     const list = raw.split(',').map((s) => s.trim()).filter(Boolean);
-    for (const s of list) if (!SOLVER_NAMES.includes(s)) fail(`no such solver "${s}" (there are ${SOLVER_NAMES.join(', ')})`);
+    for (const s of list) {
+      const [name, variant, ...rest] = s.split(':');
+      if (!SOLVER_NAMES.includes(name)) fail(`no such solver "${name}" (there are ${SOLVER_NAMES.join(', ')})`);
+      if (rest.length || (variant !== undefined && !VARIANTS.includes(variant as Variant))) fail(`"${s}": write a solver, or a solver and a variant (${VARIANTS.map((v) => `${name}:${v}`).join(', ')})`);
+    }
     return list;
   }
   if (kind.startsWith('enum:')) {
@@ -132,7 +140,8 @@ function renderWidget(
     const kind = spec.settings[key];
     if (!kind) throw new LessonSyntaxError(context.line, `widget ${type} has no setting "${key}" (it has ${Object.keys(spec.settings).join(', ')})`);
     try {
-      config[key] = convertSetting(kind, key, raw, chains);
+      // a solver option: its value as the core's registry checks it (Infinity travels as "off")
+      config[key] = isSolverOption(key) ? optionToJson(parseOptionValue(key, raw)) : convertSetting(kind, key, raw, chains);
     } catch (error) {
       throw new LessonSyntaxError(context.line, `widget ${type}: ${(error as Error).message}`);
     }
@@ -140,9 +149,20 @@ function renderWidget(
   for (const key of spec.required ?? []) {
     if (config[key] === undefined) throw new LessonSyntaxError(context.line, `widget ${type} needs ${key}=…`);
   }
+  if (type === 'ik2d' || type === 'chain') {
+    // the options given must be ones the widget's solver reads (any of the race's, for a race)
+    const solvers = (Array.isArray(config.race) ? (config.race as string[]).map((entry) => entry.split(':')[0]) : [typeof config.solver === 'string' ? config.solver : 'ccd']) as SolverName[];
+    for (const key of Object.keys(config).filter(isSolverOption)) {
+      const errors = solvers.map((solver) => { try { checkOptionsFor(solver, [key]); return ''; } catch (error) { return (error as Error).message; } });
+      if (errors.every(Boolean)) throw new LessonSyntaxError(context.line, `widget ${type}: ${errors[0]}`);
+    }
+  }
   if (type === 'race') {
     let entries: ReturnType<typeof parseRaceEntries> = [];
     try { entries = parseRaceEntries(String(config.entries)); } catch (error) { throw new LessonSyntaxError(context.line, `widget race: ${(error as Error).message}`); }
+    if (typeof config.vary === 'string') {
+      try { parseRaceVary(config.vary, entries); } catch (error) { throw new LessonSyntaxError(context.line, `widget race: ${(error as Error).message}`); }
+    }
     const names = chains.load(String(config.chain)).joints.map((j) => j.name);
     for (const e of entries) for (const j of e.locked) if (!names.includes(j)) throw new LessonSyntaxError(context.line, `widget race: ${config.chain} has no joint "${j}" to lock (it has ${names.join(', ')})`);
   }

@@ -13,13 +13,18 @@
  * Taken literally, dp = p − pTarget points from the target to the effector, so adding J*·dp moves
  * the effector *away* from the target (to first order J·J*·dp ≈ dp). The corrected loop uses
  * e = pTarget − p (Buss's e = t − s). Both are here, `sign: 'slide' | 'corrected'`, so a lesson can
- * run them side by side. Everything is computed by the core (FK, analytic Jacobian, linear algebra);
- * this class only sequences the lines. No DOM.
+ * run them side by side. Everything is computed by the core (FK, the analytic Jacobian, and J* from
+ * the lecture variant's own formulas in src/core/ik/lecture/); this class only sequences the lines.
+ * No DOM.
  */
 import type { Skeleton } from '../../core/chain/skeleton';
 import { analyticJacobian } from '../../core/chain/jacobian';
-import { mulJ, transpose } from '../../core/math/linalg';
-import { dampedLeastSquaresStep, pseudoInverseStep, selectRows, transposeStep } from './inverses';
+import { createSvdWorkspace, mulJ, transpose, type SvdWorkspace } from '../../core/math/linalg';
+import { transposeDelta } from '../../core/ik/lecture/transpose';
+import { pseudoInverseDelta } from '../../core/ik/lecture/pseudoInverse';
+import { dlsDelta } from '../../core/ik/lecture/dls';
+import { DEFAULT_OPTIONS } from '../../core/ik/types';
+import { selectRows } from './inverses';
 
 export type LoopMethod = 'jacobian-transpose' | 'pseudo-inverse' | 'dls';
 export type LoopSign = 'slide' | 'corrected';
@@ -75,6 +80,13 @@ export class IkLoop {
   /** the error |pTarget − p| after each completed iteration (entry 0: the start) */
   readonly errors: number[] = [];
   private readonly J3: Float64Array;
+  // scratch for the core's formulas
+  private readonly svdWs: SvdWorkspace;
+  private readonly rowsA: Float64Array;
+  private readonly rowsB: Float64Array;
+  private readonly rowVector: Float64Array;
+  private readonly column: Float64Array;
+  private readonly unit: Float64Array;
 
   constructor(readonly skeleton: Skeleton, readonly target: ArrayLike<number>, readonly options: IkLoopOptions) {
     this.m = options.rows.length;
@@ -84,6 +96,12 @@ export class IkLoop {
     this.Jstar = new Float64Array(this.n * this.m);
     this.dAngle = new Float64Array(this.n);
     this.J3 = new Float64Array(3 * this.n);
+    this.svdWs = createSvdWorkspace(this.m, this.n);
+    this.rowsA = new Float64Array(this.m * this.m);
+    this.rowsB = new Float64Array(this.m * this.m);
+    this.rowVector = new Float64Array(this.m);
+    this.column = new Float64Array(this.n);
+    this.unit = new Float64Array(this.m);
     this.errors.push(this.error());
   }
 
@@ -146,21 +164,25 @@ export class IkLoop {
     this.line = 7;
   }
 
-  /** J* as a matrix: αJᵀ, J† (columns J†·eₖ) or Jᵀ(JJᵀ + λ²I)⁻¹ (columns likewise). */
+  /**
+   * J* as a matrix, with the core's lecture formulas: αJᵀ with Buss's α (transpose.ts), J† with every
+   * σ > 0 inverted (pseudoInverse.ts, cut-off 10⁻¹²) or Jᵀ(JJᵀ + λ²I)⁻¹ (dls.ts); the last two column
+   * by column, as their action on the unit vectors eₖ.
+   */
   private computeJstar(): void {
-    const { J, m, n, Jstar } = this;
+    const { J, m, n, Jstar, unit, column } = this;
     if (this.options.method === 'jacobian-transpose') {
-      this.alpha = transposeStep(J, m, n, this.dp).alpha;
+      this.alpha = transposeDelta(column, J, this.dp, m, n, this.rowVector); // α for this dp (the step itself is J*·dp, line 4)
       transpose(Jstar, J, m, n);
       for (let i = 0; i < n * m; i++) Jstar[i] *= this.alpha;
       return;
     }
-    const unit = new Float64Array(m);
     for (let k = 0; k < m; k++) {
       unit.fill(0);
       unit[k] = 1;
-      const col = this.options.method === 'pseudo-inverse' ? pseudoInverseStep(J, m, n, unit, 1e-12) : dampedLeastSquaresStep(J, m, n, unit, this.options.lambda ?? 0.1);
-      for (let i = 0; i < n; i++) Jstar[i * m + k] = col[i];
+      if (this.options.method === 'pseudo-inverse') pseudoInverseDelta(column, J, unit, m, n, this.svdWs, 1e-12);
+      else dlsDelta(column, J, unit, m, n, this.options.lambda ?? DEFAULT_OPTIONS.lambda, this.rowsA, this.rowsB, this.rowVector);
+      for (let i = 0; i < n; i++) Jstar[i * m + k] = column[i];
     }
   }
 }

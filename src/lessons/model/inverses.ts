@@ -1,37 +1,20 @@
 /**
- * The lecture's ways of "inverting" the Jacobian, as one-shot functions of a given J (m×n,
- * row-major) and error e (length m), for the lesson widgets that show them side by side. Built only
- * from the core's linear algebra (src/core/math/linalg.ts) and its transpose step length; checked
- * against each other and against the core's solvers in tests/core/lecture-formulas.test.ts.
- * No DOM. Allocates (these are for display, once per redraw, not for a solver's inner loop).
+ * The three ways of inverting the Jacobian that lesson 8 compares side by side, as one-shot functions
+ * of a given J (m×n, row-major) and error e (length m): the slide's (JᵀJ)⁻¹Jᵀ taken literally, the
+ * right inverse Jᵀ(JJᵀ)⁻¹, and (in the widgets) the SVD pseudo-inverse J†. No solver computes the
+ * first two, so they live here, built from the core's linear algebra; the pseudo-inverse, the
+ * transpose and DLS steps are the core's own lecture functions (src/core/ik/lecture/: transpose.ts
+ * transposeDelta, pseudoInverse.ts pseudoInverseDelta, dls.ts dlsDelta), which the widgets call.
+ * Checked in tests/core/lecture-formulas.test.ts. No DOM. Allocates (these are for display, once per
+ * redraw, not for a solver's inner loop).
  */
-import { addScaledIdentity, choleskySolve, createSvdWorkspace, jjt, luSolve, matTransposeMul, mulJt, pseudoInverseApply, svd, type SvdWorkspace } from '../../core/math/linalg';
-import { transposeDelta } from '../../core/ik/lecture/transpose';
+import { createSvdWorkspace, luSolve, matTransposeMul, mulJt, svd, type SvdWorkspace } from '../../core/math/linalg';
+import { dlsDelta } from '../../core/ik/lecture/dls';
 
 export function svdOf(J: Float64Array, m: number, n: number): SvdWorkspace {
   const ws = createSvdWorkspace(m, n);
   svd(J, m, n, ws);
   return ws;
-}
-
-/** Jacobian transpose with Buss's optimal α (slide "Inverting the Jacobian – Transpose"): Δθ = αJᵀe. */
-export function transposeStep(J: Float64Array, m: number, n: number, e: Float64Array): { dq: Float64Array; alpha: number } {
-  const dq = new Float64Array(n);
-  const alpha = transposeDelta(dq, J, e, m, n, new Float64Array(m));
-  return { dq, alpha };
-}
-
-/** The pseudo-inverse through the SVD, J†e = Σ (uᵢ·e/σᵢ) vᵢ over σᵢ > cutoff·σ_max (Buss §5). */
-export function pseudoInverseStep(J: Float64Array, m: number, n: number, e: Float64Array, cutoff = 1e-12): Float64Array {
-  return pseudoInverseApply(new Float64Array(n), svdOf(J, m, n), e, cutoff);
-}
-
-/** Damped least squares (Buss §6): Δθ = Jᵀ(JJᵀ + λ²I)⁻¹e. */
-export function dampedLeastSquaresStep(J: Float64Array, m: number, n: number, e: Float64Array, lambda: number): Float64Array {
-  const A = addScaledIdentity(new Float64Array(m * m), jjt(new Float64Array(m * m), J, m, n), m, lambda * lambda);
-  const y = new Float64Array(m);
-  if (!choleskySolve(y, A, e, m, new Float64Array(m * m))) y.fill(0);
-  return mulJt(new Float64Array(n), J, y, m, n);
 }
 
 /**
@@ -57,7 +40,10 @@ export function rightInverseStep(J: Float64Array, m: number, n: number, e: Float
   const sigma = svdOf(J, m, n).sigma;
   const smallest = m <= n ? sigma[m - 1] : 0;
   if (!(smallest > 1e-10 * Math.max(sigma[0], 1e-300))) return null;
-  return dampedLeastSquaresStep(J, m, n, e, 0);
+  // Jᵀ(JJᵀ)⁻¹e is the DLS formula Jᵀ(JJᵀ + λ²I)⁻¹e with λ = 0 (Buss 2009, §5 and §6)
+  const out = new Float64Array(n);
+  if (!dlsDelta(out, J, e, m, n, 0, new Float64Array(m * m), new Float64Array(m * m), new Float64Array(m))) return null;
+  return out;
 }
 
 /** Keeps the given rows of J (e.g. x and y of a planar chain, whose z row is zero). */

@@ -7,7 +7,21 @@
 import type { MountWidget, WidgetHandle } from './widgetApi';
 import type { ChainWidgetConfig, PlaygroundState } from '../../app/types';
 import { chainWidgetConfig } from '../chainConfig';
+import { variantCaption } from '../solverSettings';
+import { withDefaults } from '../../core/ik/solve';
+import { SOLVER_INFO } from '../../core/ik/registry';
+import type { SolverName } from '../../core/ik/types';
 import { h } from './dom';
+
+/** Which variant the chain widget runs, in words: "DLS: lecture variant", "CCD and DLS: lecture variant, with obstacle avoidance". */
+function variantLine(cfg: ChainWidgetConfig, variant?: string): string {
+  const solvers = cfg.race?.length ? cfg.race.map((entry) => entry.split(':')[0] as SolverName) : [cfg.solver ?? 'ccd'];
+  const chosen = variant === 'lecture' || variant === 'enhanced' ? variant : cfg.variant;
+  const options = withDefaults({ ...cfg.options, ...(chosen ? { variant: chosen } : {}) });
+  const words = variant === 'custom' ? 'lecture rule with the layers set in its panel' : variantCaption(solvers[0], options);
+  const names = solvers.map((s) => SOLVER_INFO[s].short).join(' and ');
+  return `${names}: ${words}${cfg.obstacles ? ', with obstacle avoidance (switched on whenever there are obstacles)' : ''}.`;
+}
 
 interface PlaygroundWidgetModule {
   mountChainWidget(el: HTMLElement, config: ChainWidgetConfig): { destroy(): void; state(): PlaygroundState; ready?: Promise<void> };
@@ -28,11 +42,16 @@ export const mount: MountWidget = async (context) => {
   const module = await loader();
   const cfg = chainWidgetConfig(config);
   const widget = module.mountChainWidget(el, cfg);
+  const note = h('p', { class: 'variant-note' }, variantLine(cfg));
+  el.after(note);
   // the widget brings its own "Open in the playground" link (playgroundLink in src/app/widget.ts),
   // kept up to date as the student plays
   const report = () => {
     try {
       const s = widget.state();
+      // the page's own Variant control may change it: say what it runs now
+      const variant = (s as { variant?: string }).variant;
+      if (variant) note.textContent = variantLine(cfg, variant);
       setState(`chain=${s.chain};solver=${s.solver};it=${s.iteration};err=${s.error.toExponential(3)};status=${s.status};q=${s.q.map((x) => x.toFixed(3)).join(',')}`);
       // the state in the playground's own terms, for the test of the "Open in the playground" link
       figure.dataset.playgroundState = JSON.stringify({
@@ -50,6 +69,6 @@ export const mount: MountWidget = async (context) => {
   const io = new IntersectionObserver((entries) => { visible = entries.some((e) => e.isIntersecting); });
   io.observe(figure);
   const timer = window.setInterval(() => { if (visible) report(); }, 500);
-  const handle: WidgetHandle = { destroy() { window.clearInterval(timer); io.disconnect(); widget.destroy(); } };
+  const handle: WidgetHandle = { destroy() { window.clearInterval(timer); io.disconnect(); widget.destroy(); note.remove(); } };
   return handle;
 };

@@ -3,6 +3,7 @@
  * src/core/ik (found by Vite at build time, so a solver still being written is simply absent).
  */
 import type { Solver, SolverName } from '../../core/ik/types';
+import { SOLVER_LABELS } from '../../core/ik/registry';
 
 const modules = import.meta.glob<Record<string, unknown>>(
   ['../../core/ik/ccd.ts', '../../core/ik/fabrik.ts', '../../core/ik/jacobianTranspose.ts', '../../core/ik/pseudoInverse.ts', '../../core/ik/dls.ts', '../../core/ik/sdls.ts', '../../core/ik/analytic.ts'],
@@ -17,15 +18,8 @@ for (const module of Object.values(modules)) {
   }
 }
 
-export const SOLVER_LABELS: Record<SolverName, string> = {
-  analytic: 'Analytic',
-  ccd: 'CCD',
-  'jacobian-transpose': 'Jacobian transpose',
-  'pseudo-inverse': 'Pseudo-inverse',
-  dls: 'Damped least squares',
-  sdls: 'Selectively damped LS',
-  fabrik: 'FABRIK',
-};
+/** The solvers' full names, as the lecture spells them (the core's registry). */
+export { SOLVER_LABELS } from '../../core/ik/registry';
 
 export function solverFor(name: SolverName): Solver {
   const solver = SOLVERS[name];

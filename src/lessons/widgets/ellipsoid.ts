@@ -2,7 +2,8 @@
  * Singular values and the manipulability ellipse (lesson 8). J = UΣVᵀ (the core's SVD of the
  * in-plane Jacobian): unit joint speeds |Δθ| = 1 move the effector onto the ellipse with semi-axes
  * σ₁u₁ and σ₂u₂. Near a singularity σ₂ → 0: the ellipse flattens, and asking for motion along u₂
- * makes the pseudo-inverse's 1/σ₂ explode, while damped least squares stays bounded.
+ * makes the pseudo-inverse's 1/σ₂ explode, while damped least squares stays bounded. The three
+ * answers are the core's lecture formulas (src/core/ik/lecture/pseudoInverse.ts, dls.ts).
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber, cfgNumbers, cfgString } from '../runtime/widgetApi';
@@ -12,8 +13,10 @@ import { loadSkeleton } from '../runtime/chains';
 import { View2D, type Plane } from './view2d';
 import { chainExtent, effectorIn, jointSliders } from './chainControls';
 import { analyticJacobian } from '../../core/chain/jacobian';
-import { manipulability, mulJ } from '../../core/math/linalg';
-import { dampedLeastSquaresStep, pseudoInverseStep, selectRows, svdOf, vectorNorm } from '../model/inverses';
+import { createSvdWorkspace, manipulability, mulJ } from '../../core/math/linalg';
+import { pseudoInverseDelta } from '../../core/ik/lecture/pseudoInverse';
+import { dlsDelta } from '../../core/ik/lecture/dls';
+import { selectRows, svdOf, vectorNorm } from '../model/inverses';
 
 export const mount: MountWidget = async ({ mount: el, config, setState, setLive }) => {
   const sk = await loadSkeleton(cfgString(config, 'chain', 'planar2'));
@@ -67,9 +70,10 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
     );
     // the same small request, e = 1 cm along u₂, through each inverse
     const e = Float64Array.from([0.01 * u2[0], 0.01 * u2[1]]);
-    const pinv = pseudoInverseStep(J, 2, n, e, 1e-12);
-    const buss = pseudoInverseStep(J, 2, n, e, 0.01);
-    const dls = dampedLeastSquaresStep(J, 2, n, e, lambda);
+    const pinv = pseudoInverseDelta(new Float64Array(n), J, e, 2, n, createSvdWorkspace(2, n), 1e-12); // J†e, every σ > 0 inverted
+    const buss = pseudoInverseDelta(new Float64Array(n), J, e, 2, n, createSvdWorkspace(2, n), 0.01); // σ ≤ 0.01σ₁ dropped
+    const dls = new Float64Array(n);
+    dlsDelta(dls, J, e, 2, n, lambda, new Float64Array(4), new Float64Array(4), new Float64Array(2)); // Jᵀ(JJᵀ + λ²I)⁻¹e
     const row = (name: string, dq: Float64Array, note: string) => {
       const moved = mulJ(new Float64Array(2), J, dq, 2, n); // the first-order move J·Δθ
       return h('tr', {}, h('th', { scope: 'row' }, name), h('td', { class: 'num' }, `${fmt((vectorNorm(dq) * 180) / Math.PI, 2)}°`), h('td', { class: 'num' }, `${fmt(100 * vectorNorm(moved), 2)} cm`), h('td', {}, note));

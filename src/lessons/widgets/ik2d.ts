@@ -11,6 +11,8 @@ import { h, s, button, drawingWidth } from '../runtime/dom';
 import { fmt, deg } from '../runtime/format';
 import { loadSkeleton } from '../runtime/chains';
 import { solverFor, SOLVER_LABELS } from '../runtime/solvers';
+import { variantCaption } from '../solverSettings';
+import { describeLayers } from '../../core/ik/describeLayers';
 import { View2D, project, type Plane, type Vec2 } from './view2d';
 import { chainExtent } from './chainControls';
 import { LinePlot } from './plot';
@@ -31,7 +33,8 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive,
   const solverName = cfgString(config, 'solver', 'ccd') as SolverName;
   const solver = solverFor(solverName);
   const plane = cfgString(config, 'plane', 'xy') as Plane;
-  const options = withDefaults(optionsFrom(config, true));
+  // the lecture variant (the core's default) unless the lesson sets variant=enhanced or a layer
+  const options = withDefaults(optionsFrom(config));
   const isCcd = solverName === 'ccd';
   const q0 = cfgNumbers(config, 'q');
   if (q0) sk.setQ(q0.concat(new Array(Math.max(0, sk.dof - q0.length)).fill(0)));
@@ -88,6 +91,7 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive,
   }
   el.append(
     view.svg,
+    h('p', { class: 'variant-note' }, `${SOLVER_LABELS[solverName]}, ${variantCaption(solverName, options)}`),
     h('div', { class: 'widget-toolbar' }, ...(isCcd ? [stepJoint] : []), stepIter, back, runButton, reset),
     lockBoxes,
     readouts,
@@ -148,7 +152,9 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive,
     const j = trace.jacobian;
     const extra = j?.alpha !== undefined ? `, α = ${fmt(j.alpha, 4)}` : j?.lambda !== undefined ? `, λ = ${fmt(j.lambda, 4)}` : '';
     const what = isCcd && lastSubsteps ? lastSubsteps.map(describeSubstep).join('; ') : `${SOLVER_LABELS[solverName]} step${extra}`;
-    record(iteration + 1, 0, trace, `${isCcd ? 'Sweep' : 'Iteration'} ${iteration + 1}: ${what}; error ${fmt(error(), 4)} m.`);
+    // what each layer did, when the lesson switched layers on (nothing in the lecture variant)
+    const layers = describeLayers(trace).map((x) => ` ${x.label}: ${x.text}.`).join('');
+    record(iteration + 1, 0, trace, `${isCcd ? 'Sweep' : 'Iteration'} ${iteration + 1}: ${what}; error ${fmt(error(), 4)} m.${layers}`);
     draw();
   }
 

@@ -2,7 +2,8 @@
  * "J may not be square and/or invertible" (lesson 8): for a chain in the plane, its 2×n Jacobian and
  * three candidate inverses side by side: the slide's (JᵀJ)⁻¹Jᵀ, the right inverse Jᵀ(JJᵀ)⁻¹ and the
  * SVD pseudo-inverse J†, each with the product J·J* (the identity when J* inverts J on its range).
- * All from ../model/inverses.ts, on the core's linear algebra.
+ * The first two from ../model/inverses.ts, J† from the core's lecture formula
+ * (src/core/ik/lecture/pseudoInverse.ts pseudoInverseDelta).
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumbers, cfgString } from '../runtime/widgetApi';
@@ -12,8 +13,9 @@ import { loadSkeleton } from '../runtime/chains';
 import { View2D } from './view2d';
 import { chainExtent, jointSliders } from './chainControls';
 import { analyticJacobian } from '../../core/chain/jacobian';
-import { matMul } from '../../core/math/linalg';
-import { pseudoInverseStep, rightInverseStep, selectRows, slidePseudoInverseStep, svdOf } from '../model/inverses';
+import { createSvdWorkspace, matMul } from '../../core/math/linalg';
+import { pseudoInverseDelta } from '../../core/ik/lecture/pseudoInverse';
+import { rightInverseStep, selectRows, slidePseudoInverseStep, svdOf } from '../model/inverses';
 
 type Step = (J: Float64Array, m: number, n: number, e: Float64Array) => Float64Array | null;
 
@@ -62,7 +64,7 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
     const sigma = svdOf(J, m, n).sigma;
     const slide = asMatrix(slidePseudoInverseStep, J, m, n);
     const right = asMatrix(rightInverseStep, J, m, n);
-    const pinv = asMatrix((a, b, c, e) => pseudoInverseStep(a, b, c, e, 1e-12), J, m, n)!;
+    const pinv = asMatrix((a, b, c, e) => pseudoInverseDelta(new Float64Array(c), a, e, b, c, createSvdWorkspace(b, c), 1e-12), J, m, n)!;
     out.replaceChildren(
       h('figure', { class: 'inverse-card' }, h('figcaption', {}, `J (${m}×${n}): rows x, y`), table(J, m, n)),
       card('the slide: (JᵀJ)⁻¹Jᵀ', slide, n > m

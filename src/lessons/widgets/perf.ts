@@ -21,7 +21,7 @@ export const mount: MountWidget = ({ mount: el, config, setState }) => {
   const solvers = (cfgList(config, 'solvers') ?? ['ccd', 'fabrik', 'dls']) as SolverName[];
   const maxIterations = cfgNumber(config, 'iterations', 100);
   const table = h('table', {});
-  const status = h('p', { class: 'widget-note', 'aria-live': 'polite' }, `Press Measure to time ${solvers.length} solvers on ${chains.join(', ')} (a few seconds).`);
+  const status = h('p', { class: 'widget-note', 'aria-live': 'polite' }, `Press Measure to time ${solvers.length} solvers, each in its lecture variant, on ${chains.join(', ')} (a few seconds).`);
   const measure = button('Measure', () => void run(), { class: 'primary' });
   el.append(h('div', { class: 'widget-toolbar' }, measure), status, h('div', { class: 'table-scroll', tabindex: 0 }, table));
   let cancelled = false;
@@ -47,7 +47,7 @@ export const mount: MountWidget = ({ mount: el, config, setState }) => {
           continue;
         }
         const sk = new Skeleton(description);
-        const options = withDefaults({ maxIterations });
+        const options = withDefaults({ maxIterations }); // the lecture variant
         const random = mulberry32(7);
         let reached = 0;
         const iterationCounts: number[] = [];

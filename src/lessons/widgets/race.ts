@@ -1,7 +1,12 @@
 /**
  * A race (lessons 6, 8, 9): several solvers of the core, or one solver with different options, on
  * the same chain, start and target. Error against iteration for all of them on one log plot; the
- * pose of each at any iteration (the slider); iterations to converge and the final error. Drag the target in any of the small views to race again.
+ * pose of each at any iteration (the slider); iterations to converge, the final error and how much
+ * the joints still moved in the last iteration (a pose that jitters, or flips between two mirror
+ * images, keeps moving even where its error looks flat). Each lane says which variant it runs (the
+ * lecture variant unless its entry sets variant=enhanced or a layer). With `vary`, a second slider
+ * moves one option (λ, a fixed α …) in the entries that set it, and the race runs again. Drag the
+ * target in any of the small views to race again.
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber, cfgNumbers, cfgString } from '../runtime/widgetApi';
@@ -12,7 +17,9 @@ import { solverFor } from '../runtime/solvers';
 import { View2D, project, type Plane, type Vec2 } from './view2d';
 import { chainExtent } from './chainControls';
 import { LinePlot, legend } from './plot';
-import { parseRaceEntries } from '../raceEntries';
+import { parseRaceEntries, parseRaceVary, type RaceVary } from '../raceEntries';
+import { variantCaption } from '../solverSettings';
+import { OPTIONS, formatOption } from '../../core/ik/registry';
 import { Skeleton } from '../../core/chain/skeleton';
 import { makeProblem, maxPositionError } from '../../core/ik/goals';
 import { withDefaults } from '../../core/ik/solve';
@@ -33,9 +40,17 @@ function lockedOf(sk: Skeleton, names: string[]): Uint8Array {
 
 interface Run { errors: number[]; poses: Float64Array[]; converged: number | null; error: string | null }
 
+/** The largest change of a joint variable from pose a to pose b (radians, or metres for a slide). */
+function largestChange(a: Float64Array, b: Float64Array): number {
+  let d = 0;
+  for (let v = 0; v < a.length; v++) d = Math.max(d, Math.abs(b[v] - a[v]));
+  return d;
+}
+
 export const mount: MountWidget = async ({ mount: el, config, setState, setLive }) => {
   const description = await loadChain(cfgString(config, 'chain', 'planar3'));
   const entries = parseRaceEntries(cfgString(config, 'entries', 'ccd'));
+  const vary: RaceVary | null = typeof config.vary === 'string' ? parseRaceVary(config.vary, entries) : null;
   const plane = cfgString(config, 'plane', 'xy') as Plane;
   const iterations = Math.max(1, Math.min(500, cfgNumber(config, 'iterations', 40)));
   const q0 = cfgNumbers(config, 'q');
@@ -54,18 +69,37 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
   skeletons[0].setQ(startQ);
   // the views start with the whole reach, then zoom to what the race visits (see fitViews)
   let extent = chainExtent(skeletons[0], plane);
+  /** An entry's name in the legend, the captions and the table: its label, and the varied option's value. */
+  const laneLabel = (k: number) => {
+    if (!vary || !vary.entries.includes(k)) return entries[k].label;
+    return `${entries[k].label}, ${OPTIONS[vary.key].label.toLowerCase()} ${formatOption(OPTIONS[vary.key], Number(entries[k].options[vary.key]))}`;
+  };
   const views = entries.map((entry, k) => {
     const view = new View2D({ width: small, height: Math.round(small * 0.85), plane, extent, label: `${entry.label}: the pose at the chosen iteration` });
     const [u, v] = project(plane, target[0], target[1], target[2]);
     const handle = view.draggable('Target', [u, v], (p) => moveTarget(p));
-    return { view, handle, caption: h('p', { class: 'race-caption' }, h('span', { class: 'swatch', style: `background:${COLORS[k]}` }), ` ${entry.label}`) };
+    const name = h('span', {}, ` ${entry.label}`);
+    const variant = h('span', { class: 'race-variant' }, variantCaption(entry.solver, withDefaults(entry.options)));
+    return { view, handle, name, caption: h('p', { class: 'race-caption' }, h('span', { class: 'swatch', style: `background:${COLORS[k]}` }), h('span', { class: 'race-lane' }, name, variant)) };
   });
   const plot = new LinePlot({ title: 'Distance to the target', xLabel: 'iteration', yLabel: 'error (m)', width: W, height: 220, log: true });
   const table = h('table', {});
+  const legendBox = h('div', {});
   const iterationSlider = slider({ label: 'iteration', min: 0, max: iterations, step: 1, value: 0, format: (x) => fmt(x, 0), onInput: (x) => { shown = x; drawPoses(); } });
+  // the varied option's slider: it starts at the value the (first) entry gives
+  const varySlider = vary ? slider({
+    label: `${OPTIONS[vary.key].label} (${vary.entries.map((k) => entries[k].label).join(', ')})`,
+    min: vary.min, max: vary.max, step: vary.step, value: Number(entries[vary.entries[0]].options[vary.key]),
+    format: (x) => formatOption(OPTIONS[vary.key], x),
+    onInput: (x) => {
+      for (const k of vary.entries) (entries[k].options as Record<string, unknown>)[vary.key] = x;
+      race();
+    },
+  }) : null;
 
   el.append(
-    legend(entries.map((e, k) => ({ name: e.label, color: COLORS[k], dash: DASHES[k] }))),
+    ...(varySlider ? [varySlider.root] : []),
+    legendBox,
     plot.svg,
     iterationSlider.root,
     h('div', { class: 'race-grid', style: `grid-template-columns: repeat(${cols}, minmax(0, 1fr))` }, ...views.map((v) => h('figure', { class: 'race-cell' }, v.view.svg, v.caption))),
@@ -142,13 +176,20 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
 
   function show(): void {
     const xs = Array.from({ length: iterations + 1 }, (_, i) => i);
-    plot.setSeries(runs.map((r, k) => ({ name: entries[k].label, xs: xs.slice(0, r.errors.length), ys: r.errors.map((e) => Math.max(e, 1e-7)), color: COLORS[k], dash: DASHES[k] })));
+    legendBox.replaceChildren(legend(entries.map((_, k) => ({ name: laneLabel(k), color: COLORS[k], dash: DASHES[k] }))));
+    views.forEach((v, k) => { v.name.textContent = ` ${laneLabel(k)}`; });
+    plot.setSeries(runs.map((r, k) => ({ name: laneLabel(k), xs: xs.slice(0, r.errors.length), ys: r.errors.map((e) => Math.max(e, 1e-7)), color: COLORS[k], dash: DASHES[k] })));
+    // the joints' largest change in the last iteration: near 0 once a pose has come to rest
+    const lastChange = (r: Run) => (r.poses.length > 1 ? largestChange(r.poses[r.poses.length - 2], r.poses[r.poses.length - 1]) : 0);
+    const angles = skeletons[0].variableUnit.every((u) => u === 0); // every variable an angle: show degrees
+    const change = (r: Run) => (angles ? `${fmt((lastChange(r) * 180) / Math.PI, 2)}°` : fmt(lastChange(r), 4));
     table.replaceChildren(
-      h('thead', {}, h('tr', {}, ...['Solver', 'converged (error ≤ 1 mm) after', `error after ${iterations}`].map((c) => h('th', { scope: 'col' }, c)))),
+      h('thead', {}, h('tr', {}, ...['Solver', 'converged (error ≤ 1 mm) after', `error after ${iterations}`, `largest joint change in iteration ${iterations}`].map((c) => h('th', { scope: 'col' }, c)))),
       h('tbody', {}, ...runs.map((r, k) => h('tr', {},
-        h('th', { scope: 'row' }, entries[k].label),
+        h('th', { scope: 'row' }, laneLabel(k)),
         h('td', { class: 'num' }, r.error ? r.error : r.converged === null ? 'not yet' : `${r.converged} iteration${r.converged === 1 ? '' : 's'}`),
-        h('td', { class: 'num' }, r.error ? '—' : sci(r.errors[r.errors.length - 1])))),
+        h('td', { class: 'num' }, r.error ? '—' : sci(r.errors[r.errors.length - 1])),
+        h('td', { class: 'num' }, r.error ? '—' : r.converged !== null ? 'converged' : change(r)))),
       ),
     );
     runs.forEach((r, k) => setLive(`it${k + 1}`, r.converged === null ? 'not yet' : String(r.converged)));
@@ -165,7 +206,8 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
       sk.setQ(r.poses[Math.min(shown, r.poses.length - 1)]);
       view.drawSkeleton(view.main, sk, { color: COLORS[k], width: 3.5 });
     });
-    setState(`shown=${shown};target=${target.map((x) => x.toFixed(2)).join(',')};converged=${runs.map((r) => r.converged ?? '-').join(',')}`);
+    const varied = vary ? `;${vary.key}=${Number(entries[vary.entries[0]].options[vary.key]).toFixed(3)}` : '';
+    setState(`shown=${shown};target=${target.map((x) => x.toFixed(2)).join(',')};converged=${runs.map((r) => r.converged ?? '-').join(',')}${varied}`);
   }
 
   race();
