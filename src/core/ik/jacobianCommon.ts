@@ -33,7 +33,7 @@
  */
 import { analyticJacobian } from '../chain/jacobian';
 import { JointKind, type Skeleton } from '../chain/skeleton';
-import { choleskyFactor, jjt, type SvdWorkspace } from '../math/linalg';
+import { choleskyFactor, jjt, manipulability, type SvdWorkspace } from '../math/linalg';
 import { orientationAngle, recordDistance, writeOrientationError } from './goals';
 import { beyondReach, negativeCurvature, newtonStep, newtonStretchOf, retryNewton, type NewtonStretch } from './newtonStretch';
 import { createLayerTrace, resetLayerTrace, stepRadius, type IkProblem, type SolverName, type SolverOptions, type StepTrace } from './types';
@@ -874,9 +874,10 @@ export function gramSpectrum(ws: JacobianWorkspace): void {
 }
 
 /**
- * The trace's manipulability, Yoshikawa's w = √det(J Jᵀ) ("Manipulability of robotic mechanisms",
- * IJRR 4(2), 1985), from J Jᵀ in `gram` (m×m): w = Π Lᵢᵢ of its Cholesky factor J Jᵀ = L Lᵀ, and 0
- * when J Jᵀ is singular (as it always is when m > n). `work` (m×m) is scratch.
+ * The trace's manipulability (../math/linalg.ts manipulability, w = √det(J Jᵀ)) for the methods that
+ * have J Jᵀ but no SVD of J, from J Jᵀ in `gram` (m×m): w = Π Lᵢᵢ of its Cholesky factor J Jᵀ = L Lᵀ
+ * (det(J Jᵀ) = Π Lᵢᵢ²: the same number as Π σᵢ, without an SVD), and 0 when J Jᵀ is singular (as it
+ * always is when m > n). `work` (m×m) is scratch.
  */
 export function setManipulabilityFromGram(ws: JacobianWorkspace, gram: Float64Array, work: Float64Array): void {
   const { m, n } = ws;
@@ -936,11 +937,9 @@ export function symmetricEigenvalues(A: Float64Array, m: number, out: Float64Arr
   return out;
 }
 
-/** The trace's manipulability from the singular values of the m×n J: Π σᵢ when m ≤ n, else 0 (det(J Jᵀ) = 0). */
+/** The trace's manipulability from the singular values of the m×n J (../math/linalg.ts manipulability: Π σᵢ, 0 when m > n). */
 export function setManipulabilityFromSigma(ws: JacobianWorkspace, sigma: Float64Array): void {
-  let w = ws.m <= ws.n ? 1 : 0;
-  for (let i = 0; i < sigma.length; i++) w *= sigma[i];
-  ws.trace.jacobian.manipulability = w;
+  ws.trace.jacobian.manipulability = manipulability(sigma, ws.m, ws.n);
 }
 
 // ─────────────────────────────────────────────────────────────────────────────────────────────

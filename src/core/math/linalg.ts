@@ -808,10 +808,14 @@ export function pseudoInverseApplyIn(out: Float64Array, svd: SvdWorkspace, e: Fl
 }
 
 /**
- * Yoshikawa's manipulability w = √det(J Jᵀ) = Π σᵢ for m ≤ n [Yoshikawa 1985]; 0 at a singularity.
- * (For m > n the same product is √det(Jᵀ J).) `sigma` is `svd(...).sigma`; an empty σ gives 1.
+ * Yoshikawa's manipulability of an m×n Jacobian, w = √det(J Jᵀ) [Yoshikawa 1985, "Manipulability of
+ * robotic mechanisms", IJRR 4(2)]: the product of the singular values σᵢ when m ≤ n, and 0 when m > n
+ * (J Jᵀ, m×m, then has rank at most n < m). 0 at a singularity. The core's one definition: the
+ * solvers' traces, the playground and the lessons all use it. `sigma` is `svd(...).sigma`; m and n
+ * default to its length (a square J). An empty σ gives 1.
  */
-export function manipulability(sigma: Float64Array): number {
+export function manipulability(sigma: ArrayLike<number>, m = sigma.length, n = sigma.length): number {
+  if (m > n) return 0;
   let w = 1;
   for (let i = 0; i < sigma.length; i++) w *= sigma[i];
   return w;
