@@ -19,7 +19,8 @@ import { loadChain } from '../helpers/chains';
 
 const ARMS = ['puma560', 'panda', 'ur5'];
 const TOL = 1e-5;
-const POSE = withDefaults({ tolerance: TOL, orientationTolerance: TOL, restarts: 20, seed: 1 });
+/** The enhanced variant (every layer on; the measured rates below are its), with 20 restarts. */
+const POSE = withDefaults({ variant: 'enhanced', tolerance: TOL, orientationTolerance: TOL, restarts: 20, seed: 1 });
 
 interface Pose { position: number[]; rotation: number[] }
 
@@ -71,7 +72,7 @@ function median(a: number[]): number {
   return s.length % 2 ? s[(s.length - 1) / 2] : 0.5 * (s[s.length / 2 - 1] + s[s.length / 2]);
 }
 
-describe('full 6-D poses of the real arms with 20 restarts', () => {
+describe('full 6-D poses of the real arms with 20 restarts (enhanced)', () => {
   const PER_ARM = 40;
   // measured with 600 such poses per arm (seed 4242): DLS 99.7 / 100 / 100 %, SDLS 99.7 / 99.8 / 100 %
   // (puma560 / panda / ur5; puma560 fails where joints sit near their limits: 2 of these 40),

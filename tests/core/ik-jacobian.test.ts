@@ -16,7 +16,8 @@ import { makeProblem, positionError, orientationErrorVector, type GoalInput } fr
 import { solve, withDefaults, mulberry32, randomConfiguration } from '../../src/core/ik/solve';
 import { IkHistory } from '../../src/core/ik/history';
 import type { IkProblem, Obstacle, Solver, SolverOptions, StepTrace } from '../../src/core/ik/types';
-import { jacobianTransposeSolver, optimalAlpha } from '../../src/core/ik/jacobianTranspose';
+import { jacobianTransposeSolver } from '../../src/core/ik/jacobianTranspose';
+import { transposeDelta } from '../../src/core/ik/lecture/transpose';
 import { pseudoInverseSolver } from '../../src/core/ik/pseudoInverse';
 import { dlsSolver } from '../../src/core/ik/dls';
 import { sdlsSolver } from '../../src/core/ik/sdls';
@@ -24,6 +25,9 @@ import { deepestPenetration, linkSegments, symmetricEigenvalues, type JacobianWo
 import { arbChain, arbQ, loadChain, serialChain, snakeAxis } from '../helpers/chains';
 
 const SOLVERS: readonly Solver[] = [jacobianTransposeSolver, pseudoInverseSolver, dlsSolver, sdlsSolver];
+/** The enhanced variant: every layer on (the line search, the Newton stretch, the saddle escape, …). */
+const ENHANCED = { variant: 'enhanced' } as const;
+const VARIANTS = ['lecture', 'enhanced'] as const;
 
 interface TargetCase { q: number[]; position: [number, number, number]; rotation?: number[][] }
 interface TargetFile { reach_upper_bound: number; reachable: TargetCase[]; unreachable: { position: [number, number, number] }[] }
@@ -78,9 +82,9 @@ function rotationOf(sk: Skeleton, k: number): number[] {
 // Convergence on the benchmark's targets
 // ─────────────────────────────────────────────────────────────────────────────────────────────
 
-describe('convergence from the straight start on the shared position targets', () => {
-  // The rates the solvers stand behind (to 1e-3 within 100 iterations; the transpose within 1000):
-  // measured on the full files, all four are at or above these (see the report).
+describe('convergence from the straight start on the shared position targets (enhanced)', () => {
+  // The rates the solvers stand behind in the enhanced variant (to 1e-3 within 100 iterations; the
+  // transpose within 1000): measured on the full files, all four are at or above these (see the report).
   const rate: Record<string, number> = { 'jacobian-transpose': 0.9, 'pseudo-inverse': 0.95, dls: 0.99, sdls: 0.99 };
   const chains: [string, number][] = [['planar3', 40], ['planar10', 40], ['spatial7', 40], ['snake100', 12]];
   for (const solver of SOLVERS) {
@@ -91,7 +95,7 @@ describe('convergence from the straight start on the shared position targets', (
         const maxIterations = solver.name === 'jacobian-transpose' ? 1000 : 100;
         let converged = 0;
         for (const c of cases) {
-          const { problem, result } = solveFromZero(sk, [{ position: c.position }], solver, { maxIterations });
+          const { problem, result } = solveFromZero(sk, [{ position: c.position }], solver, { ...ENHANCED, maxIterations });
           expect(allFinite(result.q)).toBe(true);
           if (result.status === 'converged') {
             converged++;
@@ -105,7 +109,7 @@ describe('convergence from the straight start on the shared position targets', (
   }
 });
 
-describe('unreachable targets: the chain ends stretched straight toward the target', () => {
+describe('unreachable targets: the chain ends stretched straight toward the target (enhanced: the Newton stretch, the line search)', () => {
   // final distance − the closest reachable distance, per solver. Before the Newton steps of
   // newtonStretch.ts (measured on planar10: the transpose ~1e-6 after 1000 iterations, SDLS ~1e-3, the
   // pseudo-inverse stopped slightly bent, once the straightening direction's σ fell below its cut-off)
@@ -122,7 +126,7 @@ describe('unreachable targets: the chain ends stretched straight toward the targ
           sk.forward();
           const problem = makeProblem(sk, [{ position: c.position }]);
           let growing = 0;
-          const result = solve(problem, solver, { maxIterations: 100 }, {
+          const result = solve(problem, solver, { ...ENHANCED, maxIterations: 100 }, {
             onStep: (t) => { if (t.errorAfter > t.errorBefore) growing++; },
           });
           expect(allFinite(result.q)).toBe(true);
@@ -146,7 +150,7 @@ describe('unreachable targets: the chain ends stretched straight toward the targ
       const sk = new Skeleton(loadChain('snake100'));
       const targets = loadTargets('snake100');
       const gaps = targets.unreachable.map((c) => {
-        const { result } = solveFromZero(sk, [{ position: c.position }], solver, {});
+        const { result } = solveFromZero(sk, [{ position: c.position }], solver, ENHANCED);
         return result.positionError - closestReachable('snake100', c.position, targets.reach_upper_bound, sk);
       }).sort((a, b) => a - b);
       // Gauss–Newton DLS left a bend near the base (median gap 2.5e-3 m, 33 % within 1e-3 m); with
@@ -159,7 +163,7 @@ describe('unreachable targets: the chain ends stretched straight toward the targ
   }
 });
 
-describe('unreachable targets on generated chains (not the shared targets)', () => {
+describe('unreachable targets on generated chains (not the shared targets; enhanced)', () => {
   const arbCase = fc.record({
     lengths: fc.array(fc.double({ min: 0.05, max: 1, noNaN: true }), { minLength: 2, maxLength: 12 }),
     direction: fc.double({ min: -Math.PI, max: Math.PI, noNaN: true }),
@@ -181,7 +185,7 @@ describe('unreachable targets on generated chains (not the shared targets)', () 
         sk.q.fill(0);
         sk.forward();
         const problem = makeProblem(sk, [{ position: [d * Math.cos(direction), d * Math.sin(direction), 0] }]);
-        const result = solve(problem, solver, { maxIterations: 100 }, { onStep: (t) => { if (t.jacobian!.newton) newtonSteps++; } });
+        const result = solve(problem, solver, { ...ENHANCED, maxIterations: 100 }, { onStep: (t) => { if (t.jacobian!.newton) newtonSteps++; } });
         expect(allFinite(result.q)).toBe(true);
         expect(result.status).toBe('unreachable');
         expect(result.iterations).toBeLessThanOrEqual(100);
@@ -196,7 +200,7 @@ describe('unreachable targets on generated chains (not the shared targets)', () 
   }
 });
 
-describe('unreachable targets on generated 100-joint snakes', () => {
+describe('unreachable targets on generated 100-joint snakes (enhanced)', () => {
   const arbCase = fc.record({
     lengths: fc.array(fc.double({ min: 0.02, max: 0.08, noNaN: true }), { minLength: 100, maxLength: 100 }),
     z: fc.double({ min: -1, max: 1, noNaN: true }),
@@ -215,7 +219,7 @@ describe('unreachable targets on generated 100-joint snakes', () => {
         const R = lengths.reduce((a, b) => a + b, 0);
         const s = Math.sqrt(1 - z * z), d = beyond * R;
         const t = [d * s * Math.cos(azimuth), d * s * Math.sin(azimuth), d * z];
-        const { result } = solveFromZero(sk, [{ position: t }], solver, { maxIterations: 100 });
+        const { result } = solveFromZero(sk, [{ position: t }], solver, { ...ENHANCED, maxIterations: 100 });
         expect(allFinite(result.q)).toBe(true);
         expect(result.iterations).toBeLessThanOrEqual(100);
         gaps.push(result.positionError - closestReachable('snake', t, R, sk));
@@ -228,7 +232,7 @@ describe('unreachable targets on generated 100-joint snakes', () => {
   }
 });
 
-describe('unreachable targets behind generated 100-joint snakes', () => {
+describe('unreachable targets behind generated 100-joint snakes (enhanced)', () => {
   // The hard case of the benchmark's snake100 misses: a target behind the straight start, near the
   // plane of the second axis, where the first joint has to turn by nearly π and the straight start
   // is close to a saddle. Before newtonStretch.ts shifted μ where H + μI is not positive definite
@@ -250,7 +254,7 @@ describe('unreachable targets behind generated 100-joint snakes', () => {
         const t = [d * Math.cos(elevation) * Math.cos(azimuth), d * Math.cos(elevation) * Math.sin(azimuth), d * Math.sin(elevation)];
         sk.q.fill(0);
         sk.forward();
-        const result = solve(makeProblem(sk, [{ position: t }]), solver, { maxIterations: 100 }, {
+        const result = solve(makeProblem(sk, [{ position: t }]), solver, { ...ENHANCED, maxIterations: 100 }, {
           onStep: (trace) => {
             if (!trace.jacobian!.newton) return;
             // the trust region of newtonStretch.ts newtonStep: |Δθ| ≤ maxStep (0.5), also where H curves down
@@ -271,10 +275,10 @@ describe('unreachable targets behind generated 100-joint snakes', () => {
   }
 });
 
-describe('saddles: the straight start with the target straight behind it', () => {
+describe('saddles: the straight start with the target straight behind it (enhanced)', () => {
   // There Jᵀe = 0 (e lies along the chain, every column of J across it): without the escape along a
-  // direction of negative curvature (jacobianCommon.ts escapeSaddle) every Jacobian method stalled
-  // at the start, 6 m short on planar3.
+  // direction of negative curvature (jacobianCommon.ts escapeSaddle, the saddleEscape layer) every
+  // Jacobian method stalled at the start, 6 m short on planar3 (as the lecture variant does).
   for (const solver of SOLVERS) {
     for (const name of ['planar3', 'planar10', 'spatial7']) {
       it(`${solver.name} on ${name}: leaves the start, turns around, ends (nearly) stretched`, () => {
@@ -283,7 +287,7 @@ describe('saddles: the straight start with the target straight behind it', () =>
         const R = targets.reach_upper_bound;
         for (const d of [1.5 * R, 1.05 * R]) {
           const t = [-d, 0, 0];
-          const { result } = solveFromZero(sk, [{ position: t }], solver, { maxIterations: 100 });
+          const { result } = solveFromZero(sk, [{ position: t }], solver, { ...ENHANCED, maxIterations: 100 });
           expect(allFinite(result.q)).toBe(true);
           const gap = result.positionError - closestReachable(name, t, R, sk);
           // every method ends straight (before the Newton steps of newtonStretch.ts SDLS and the
@@ -315,8 +319,8 @@ describe('solve(): options and result', () => {
   });
 });
 
-describe('real arms, full 6-D poses to 1e-5 m and 1e-5 rad, with random restarts', () => {
-  const pose = { tolerance: 1e-5, orientationTolerance: 1e-5, restarts: 50 };
+describe('real arms, full 6-D poses to 1e-5 m and 1e-5 rad, with random restarts (enhanced)', () => {
+  const pose = { ...ENHANCED, tolerance: 1e-5, orientationTolerance: 1e-5, restarts: 50 };
   for (const name of ['puma560', 'panda', 'ur5']) {
     it(`dls reaches every sampled ${name} pose`, () => {
       const sk = new Skeleton(loadChain(name));
@@ -427,7 +431,9 @@ describe('Jacobian transpose: Buss\'s optimal α', () => {
         const g = new Float64Array(n);
         for (let j = 0; j < n; j++) for (let i = 0; i < m; i++) g[j] += J[i * n + j] * e[i];
         const h = new Float64Array(m);
-        const alpha = optimalAlpha(J, e, g, m, n, h);
+        const dq = new Float64Array(n);
+        const alpha = transposeDelta(dq, J, e, m, n, h); // (the lecture file's rule: JJᵀe into h, αJᵀe into dq)
+        for (let j = 0; j < n; j++) expect(dq[j]).toBeCloseTo(alpha * g[j], 12);
         const f = (a: number) => { let s = 0; for (let i = 0; i < m; i++) s += (e[i] - a * h[i]) ** 2; return s; };
         fc.pre(Math.hypot(...h) > 1e-6);
         expect(alpha).toBeGreaterThanOrEqual(0);
@@ -439,72 +445,85 @@ describe('Jacobian transpose: Buss\'s optimal α', () => {
     ), { numRuns: 200 });
   });
 
-  it('the step is α Jᵀe with that α', () => {
-    const sk = new Skeleton(loadChain('spatial7'));
-    fc.assert(fc.property(arbQ(sk.dof, 1.5), offsetArb, (q, offset) => {
-      const { jac, trace } = smallStep(sk, q, jacobianTransposeSolver, {}, false, offset);
-      // (a target just beyond a straight chain's reach gets a Newton step, one on its line just short
-      // of the tip a turn out of the saddle: tested below)
-      fc.pre(!jac.newton && !trace.saddle);
-      const { m, n, J, e, dq } = jac;
-      const g = new Float64Array(n);
-      for (let j = 0; j < n; j++) for (let i = 0; i < m; i++) g[j] += J[i * n + j] * e[i];
-      const alpha = optimalAlpha(J, e, g, m, n, new Float64Array(m));
-      expect(jac.alpha).toBe(alpha);
-      for (let j = 0; j < n; j++) expect(dq[j]).toBeCloseTo(jac.stepScale! * alpha * g[j], 12);
-    }), { numRuns: 100 });
-  });
+  for (const variant of VARIANTS) {
+    it(`the step is α Jᵀe with that α (${variant})`, () => {
+      const sk = new Skeleton(loadChain('spatial7'));
+      fc.assert(fc.property(arbQ(sk.dof, 1.5), offsetArb, (q, offset) => {
+        const { jac, trace } = smallStep(sk, q, jacobianTransposeSolver, { variant }, false, offset);
+        // (a target just beyond a straight chain's reach gets a Newton step, one on its line just short
+        // of the tip a turn out of the saddle: tested below)
+        fc.pre(!jac.newton && !trace.saddle);
+        const { m, n, J, e, dq } = jac;
+        const g = new Float64Array(n);
+        for (let j = 0; j < n; j++) for (let i = 0; i < m; i++) g[j] += J[i * n + j] * e[i];
+        // Buss's α = ⟨e, JJᵀe⟩ / ⟨JJᵀe, JJᵀe⟩ = |Jᵀe|² / |J Jᵀe|², written out here
+        let gg = 0, hh = 0;
+        for (let j = 0; j < n; j++) gg += g[j] * g[j];
+        for (let i = 0; i < m; i++) { let h = 0; for (let j = 0; j < n; j++) h += J[i * n + j] * g[j]; hh += h * h; }
+        const alpha = hh > 0 ? gg / hh : 0;
+        expect(Math.abs(jac.alpha! - alpha)).toBeLessThanOrEqual(1e-12 * alpha);
+        // and bit for bit the lecture file's α
+        expect(jac.alpha).toBe(transposeDelta(new Float64Array(n), J, e, m, n, new Float64Array(m)));
+        if (variant === 'lecture') expect(jac.stepScale).toBe(1);
+        for (let j = 0; j < n; j++) expect(dq[j]).toBeCloseTo(jac.stepScale! * jac.alpha! * g[j], 12);
+      }), { numRuns: 100 });
+    });
+  }
 });
 
 describe('pseudo-inverse: Δθ = J†e', () => {
-  for (const [name, pose] of [['spatial7', false], ['puma560', true], ['panda', true]] as const) {
-    it(`solves J Δθ = e exactly on full-rank small steps (${name}, ${pose ? '6' : '3'} rows)`, () => {
-      const sk = new Skeleton(loadChain(name));
-      let checked = 0;
-      fc.assert(fc.property(arbQWithin(sk, 1.5), offsetArb, (q, offset) => {
-        const { jac } = smallStep(sk, q, pseudoInverseSolver, {}, pose, offset);
-        const s = jac.singularValues!;
-        fc.pre(s[s.length - 1] > 0.05 * s[0] && jac.stepScale === 1 && jac.blockedCount === 0 && !jac.newton);
-        checked++;
+  for (const variant of VARIANTS) {
+    for (const [name, pose] of [['spatial7', false], ['puma560', true], ['panda', true]] as const) {
+      it(`solves J Δθ = e exactly on full-rank small steps (${name}, ${pose ? '6' : '3'} rows, ${variant})`, () => {
+        const sk = new Skeleton(loadChain(name));
+        let checked = 0;
+        fc.assert(fc.property(arbQWithin(sk, 1.5), offsetArb, (q, offset) => {
+          const { jac } = smallStep(sk, q, pseudoInverseSolver, { variant }, pose, offset);
+          const s = jac.singularValues!;
+          fc.pre(s[s.length - 1] > 0.05 * s[0] && jac.stepScale === 1 && jac.blockedCount === 0 && !jac.newton);
+          checked++;
+          const { m, n, J, e, dq } = jac;
+          for (let i = 0; i < m; i++) {
+            let r = 0;
+            for (let j = 0; j < n; j++) r += J[i * n + j] * dq[j];
+            expect(Math.abs(r - e[i])).toBeLessThan(1e-10 * (1 + Math.hypot(...e)));
+          }
+        }), { numRuns: 150 });
+        expect(checked).toBeGreaterThan(20);
+      });
+    }
+
+    it(`equals an independent pseudo-inverse (ml-matrix SVD) with the 0.01 cut-off, rank-deficient chains included (${variant})`, () => {
+      const sk = new Skeleton(loadChain('planar10')); // 3 rows, z row zero: rank ≤ 2
+      fc.assert(fc.property(arbQ(sk.dof, 2), offsetArb, (q, offset) => {
+        const { jac, trace } = smallStep(sk, q, pseudoInverseSolver, { variant }, false, [offset[0], offset[1], 0]);
+        fc.pre(jac.stepScale === 1 && jac.blockedCount === 0 && !jac.newton && !trace.saddle);
         const { m, n, J, e, dq } = jac;
-        for (let i = 0; i < m; i++) {
-          let r = 0;
-          for (let j = 0; j < n; j++) r += J[i * n + j] * dq[j];
-          expect(Math.abs(r - e[i])).toBeLessThan(1e-10 * (1 + Math.hypot(...e)));
-        }
-      }), { numRuns: 150 });
-      expect(checked).toBeGreaterThan(20);
+        const A = new Matrix(Array.from({ length: m }, (_, i) => Array.from(J.subarray(i * n, i * n + n))));
+        const svd = new SingularValueDecomposition(A, { autoTranspose: true });
+        const { leftSingularVectors: U, rightSingularVectors: V, diagonal: sigma } = svd;
+        const ref = new Float64Array(n);
+        sigma.forEach((s, c) => {
+          if (!(s > 0.01 * sigma[0])) return;
+          let ue = 0;
+          for (let i = 0; i < m; i++) ue += U.get(i, c) * e[i];
+          for (let j = 0; j < n; j++) ref[j] += (V.get(j, c) * ue) / s;
+        });
+        for (let j = 0; j < n; j++) expect(dq[j]).toBeCloseTo(ref[j], 9);
+      }), { numRuns: 100 });
     });
   }
-
-  it('equals an independent pseudo-inverse (ml-matrix SVD) with the 0.01 cut-off, rank-deficient chains included', () => {
-    const sk = new Skeleton(loadChain('planar10')); // 3 rows, z row zero: rank ≤ 2
-    fc.assert(fc.property(arbQ(sk.dof, 2), offsetArb, (q, offset) => {
-      const { jac, trace } = smallStep(sk, q, pseudoInverseSolver, {}, false, [offset[0], offset[1], 0]);
-      fc.pre(jac.stepScale === 1 && jac.blockedCount === 0 && !jac.newton && !trace.saddle);
-      const { m, n, J, e, dq } = jac;
-      const A = new Matrix(Array.from({ length: m }, (_, i) => Array.from(J.subarray(i * n, i * n + n))));
-      const svd = new SingularValueDecomposition(A, { autoTranspose: true });
-      const { leftSingularVectors: U, rightSingularVectors: V, diagonal: sigma } = svd;
-      const ref = new Float64Array(n);
-      sigma.forEach((s, c) => {
-        if (!(s > 0.01 * sigma[0])) return;
-        let ue = 0;
-        for (let i = 0; i < m; i++) ue += U.get(i, c) * e[i];
-        for (let j = 0; j < n; j++) ref[j] += (V.get(j, c) * ue) / s;
-      });
-      for (let j = 0; j < n; j++) expect(dq[j]).toBeCloseTo(ref[j], 9);
-    }), { numRuns: 100 });
-  });
 });
 
 describe('damped least squares', () => {
-  for (const dampingMode of ['adaptive', 'fixed'] as const) {
+  // λ constant (the lecture's, in metres), adaptive (the adaptiveDamping layer: λ = 0.3·|e|), and the enhanced variant (adaptive, every layer)
+  const modes: [string, Partial<SolverOptions>][] = [['constant λ', {}], ['adaptive damping', { adaptiveDamping: 0.3 }], ['enhanced', ENHANCED]];
+  for (const [mode, options] of modes) {
     for (const [name, pose] of [['spatial7', false], ['panda', true], ['humanoid', false]] as const) {
-      it(`Δθ = Jᵀ(JJᵀ + λ²I)⁻¹e equals the normal equations' (JᵀJ + λ²I)⁻¹Jᵀe (${dampingMode}, ${name})`, () => {
+      it(`Δθ = Jᵀ(JJᵀ + λ²I)⁻¹e equals the normal equations' (JᵀJ + λ²I)⁻¹Jᵀe (${mode}, ${name})`, () => {
         const sk = new Skeleton(loadChain(name));
         fc.assert(fc.property(arbQWithin(sk, 1.5), offsetArb, (q, offset) => {
-          const { jac } = smallStep(sk, q, dlsSolver, { dampingMode }, pose, offset);
+          const { jac } = smallStep(sk, q, dlsSolver, options, pose, offset);
           fc.pre(jac.stepScale === 1 && jac.blockedCount === 0 && !jac.newton);
           const { m, n, J, e, dq } = jac;
           const lambda = jac.lambda!;
@@ -526,17 +545,22 @@ describe('damped least squares', () => {
     }
   }
 
-  it('λ follows the mode: options.lambda·|e| (adaptive) or options.lambda·L (fixed)', () => {
+  it('λ is options.lambda in metres (the lecture), or adaptiveDamping·|e| (the layer); the old dampingMode maps onto them', () => {
     const sk = new Skeleton(loadChain('planar3'));
     const q = [0.3, 0.5, -0.4];
-    const adaptive = smallStep(sk, q, dlsSolver, { lambda: 0.3 }, false, [1e-3, 0, 0]).jac;
-    expect(adaptive.lambda).toBeCloseTo(0.3 * 1e-3, 15);
-    const fixed = smallStep(sk, q, dlsSolver, { lambda: 0.3, dampingMode: 'fixed' }, false, [1e-3, 0, 0]).jac;
-    expect(fixed.lambda).toBeCloseTo(0.3 * 3, 12); // planar3: reach 3 m
+    const adaptive = smallStep(sk, q, dlsSolver, { adaptiveDamping: 0.3 }, false, [1e-3, 0, 0]);
+    expect(adaptive.jac.lambda).toBeCloseTo(0.3 * 1e-3, 15);
+    expect(adaptive.trace.layers!.adaptiveLambda).toBe(adaptive.jac.lambda);
+    const fixed = smallStep(sk, q, dlsSolver, { lambda: 0.3 }, false, [1e-3, 0, 0]);
+    expect(fixed.jac.lambda).toBe(0.3);
+    expect(fixed.trace.variant).toBe('lecture');
+    // today's links: dampingMode 'adaptive' took lambda as the factor; 'fixed' is the constant λ (now metres, no longer × the reach)
+    expect(smallStep(sk, q, dlsSolver, { lambda: 0.3, dampingMode: 'adaptive' } as Partial<SolverOptions>, false, [1e-3, 0, 0]).jac.lambda).toBe(adaptive.jac.lambda);
+    expect(smallStep(sk, q, dlsSolver, { lambda: 0.3, dampingMode: 'fixed' } as Partial<SolverOptions>, false, [1e-3, 0, 0]).jac.lambda).toBe(0.3);
   });
 });
 
-describe('targets out of reach: Newton steps in all four methods (newtonStretch.ts)', () => {
+describe('targets out of reach: Newton steps in all four methods (newtonStretch.ts; enhanced)', () => {
   /**
    * One step of `solver` from q toward a target beyond the reach, roughly where the (nearly straight)
    * chain points (there H is mostly positive definite; elsewhere the step is the method's own). For a
@@ -564,7 +588,7 @@ describe('targets out of reach: Newton steps in all four methods (newtonStretch.
     const R = sk.reachUpperBound(0);
     const t = dir.map((x, i) => base[i] + (x * beyond * R) / Math.hypot(...dir));
     const problem = makeProblem(sk, [{ position: t }]);
-    const opts = withDefaults({});
+    const opts = withDefaults(ENHANCED);
     const jac = solver.step(problem, solver.createWorkspace(problem, opts), opts).jacobian!;
     const scale = jac.stepScale ?? 0;
     if (!jac.newton) {
@@ -640,7 +664,7 @@ describe('targets out of reach: Newton steps in all four methods (newtonStretch.
           sk.q.fill(0);
           sk.forward();
           const flags: boolean[] = [];
-          solve(makeProblem(sk, [{ position: c.position }]), solver, {}, { onStep: (t) => { flags.push(t.jacobian!.newton!); expect(t.jacobian!.mu).toBe(0); } });
+          solve(makeProblem(sk, [{ position: c.position }]), solver, ENHANCED, { onStep: (t) => { flags.push(t.jacobian!.newton!); expect(t.jacobian!.mu).toBe(0); } });
           expect(flags.length).toBeGreaterThan(0);
           expect(flags.every((f) => f === false)).toBe(true);
         }
@@ -649,8 +673,10 @@ describe('targets out of reach: Newton steps in all four methods (newtonStretch.
           sk.q.fill(0);
           sk.forward();
           const flags: boolean[] = [];
-          solve(makeProblem(sk, [{ position: c.position }]), solver, {}, { onStep: (t) => {
+          solve(makeProblem(sk, [{ position: c.position }]), solver, ENHANCED, { onStep: (t) => {
             flags.push(t.jacobian!.newton!);
+            expect(t.layers!.newton).toBe(t.jacobian!.newton);
+            expect(t.layers!.newtonMu).toBe(t.jacobian!.mu);
             if (t.jacobian!.newton) expect(t.jacobian!.mu).toBeGreaterThan(0);
             else expect(t.jacobian!.mu).toBe(0);
           } });
@@ -674,7 +700,7 @@ describe('targets out of reach: Newton steps in all four methods (newtonStretch.
         sk.q.fill(0);
         sk.forward();
         const problem = makeProblem(sk, goals, obstacles);
-        const opts = withDefaults({ maxIterations: 10, stallIterations: 1000 });
+        const opts = withDefaults({ ...ENHANCED, maxIterations: 10, stallIterations: 1000 });
         const ws = solver.createWorkspace(problem, opts);
         for (let k = 0; k < 10; k++) expect(solver.step(problem, ws, opts).jacobian!.newton).toBe(false);
       }
@@ -690,7 +716,7 @@ describe('targets out of reach: Newton steps in all four methods (newtonStretch.
       const history = new IkHistory();
       history.reset(sk, 0, 0);
       const live: [boolean, number][] = [];
-      solve(problem, solver, { maxIterations: 30 }, { onStep: (t) => { history.push(sk, t); live.push([t.jacobian!.newton!, t.jacobian!.mu!]); } });
+      solve(problem, solver, { ...ENHANCED, maxIterations: 30 }, { onStep: (t) => { history.push(sk, t); live.push([t.jacobian!.newton!, t.jacobian!.mu!]); } });
       expect(history.entries.slice(1).map((e) => [e.trace!.jacobian!.newton, e.trace!.jacobian!.mu])).toEqual(live);
       expect(live.some(([f]) => f)).toBe(true);
     }
@@ -731,25 +757,27 @@ describe('selectively damped least squares', () => {
     return Float64Array.from(clampMaxAbs(dq, gammaMax));
   }
 
-  for (const [name, pose] of [['spatial7', false], ['puma560', true], ['planar10', false]] as const) {
-    it(`matches the paper's algorithm step for step (${name})`, () => {
-      const sk = new Skeleton(loadChain(name));
-      fc.assert(fc.property(arbQWithin(sk, 1.5), fc.double({ min: 0.01, max: 1, noNaN: true }), offsetArb, (q, size, offset) => {
-        // targets from near to well away, so that some terms are clamped
-        const { jac } = smallStep(sk, q, sdlsSolver, {}, pose, offset.map((x) => x * size * 1000));
-        fc.pre(jac.stepScale === 1 && jac.blockedCount === 0 && !jac.newton);
-        const ref = referenceSdls(jac.J, jac.e, jac.m, jac.n, Math.PI / 4, pose);
-        for (let j = 0; j < jac.n; j++) expect(jac.dq[j]).toBeCloseTo(ref[j], 9);
-      }), { numRuns: 80 });
-    });
+  for (const variant of VARIANTS) {
+    for (const [name, pose] of [['spatial7', false], ['puma560', true], ['planar10', false]] as const) {
+      it(`matches the paper's algorithm step for step (${name}, ${variant})`, () => {
+        const sk = new Skeleton(loadChain(name));
+        fc.assert(fc.property(arbQWithin(sk, 1.5), fc.double({ min: 0.01, max: 1, noNaN: true }), offsetArb, (q, size, offset) => {
+          // targets from near to well away, so that some terms are clamped
+          const { jac } = smallStep(sk, q, sdlsSolver, { variant }, pose, offset.map((x) => x * size * 1000));
+          fc.pre(jac.stepScale === 1 && jac.blockedCount === 0 && !jac.newton);
+          const ref = referenceSdls(jac.J, jac.e, jac.m, jac.n, Math.PI / 4, pose);
+          for (let j = 0; j < jac.n; j++) expect(jac.dq[j]).toBeCloseTo(ref[j], 9);
+        }), { numRuns: 80 });
+      });
+    }
   }
 });
 
 describe('the trace', () => {
-  it("singular values and manipulability describe this step's J", () => {
+  it("singular values and manipulability describe this step's J (both variants)", () => {
     const sk = new Skeleton(loadChain('panda'));
-    for (const solver of SOLVERS) {
-      const { jac } = smallStep(sk, [0.3, -0.5, 0.2, -1.5, 0.4, 1.2, 0.1], solver, {}, true, [1e-3, 0, 0]);
+    for (const solver of SOLVERS) for (const variant of VARIANTS) {
+      const { jac } = smallStep(sk, [0.3, -0.5, 0.2, -1.5, 0.4, 1.2, 0.1], solver, { variant }, true, [1e-3, 0, 0]);
       const { m, n, J } = jac;
       const G = new Float64Array(m * m);
       for (let i = 0; i < m; i++) for (let j = 0; j < m; j++) for (let k = 0; k < n; k++) G[i * m + j] += J[i * n + k] * J[j * n + k];
@@ -782,7 +810,7 @@ describe('the trace', () => {
 // ─────────────────────────────────────────────────────────────────────────────────────────────
 
 describe('limits and locks', () => {
-  it('a joint pushing against its limit is blocked, and the others take over', () => {
+  it('with limit blocking (enhanced), a joint pushing against its limit is blocked, and the others take over', () => {
     const chain = loadChain('planar3');
     chain.joints[1].limits = [[0, 0.5]]; // the elbow may only bend one way
     const sk = new Skeleton(chain);
@@ -791,7 +819,7 @@ describe('limits and locks', () => {
       // a target that the elbow would reach by bending the forbidden way first
       const problem = makeProblem(sk, [{ position: [1.5, -1.2, 0] }]);
       let blockedSteps = 0;
-      const result = solve(problem, solver, { maxIterations: solver.name === 'jacobian-transpose' ? 1000 : 100 }, {
+      const result = solve(problem, solver, { ...ENHANCED, maxIterations: solver.name === 'jacobian-transpose' ? 1000 : 100 }, {
         onStep: (t) => {
           expect(withinLimits(sk)).toBe(true);
           if (t.jacobian!.blockedCount! > 0) blockedSteps++;
@@ -802,33 +830,33 @@ describe('limits and locks', () => {
     }
   });
 
-  it('full-turn joints (UR5, limits ±π) wrap around instead of stopping at ±π', () => {
+  it('with the limit wrap (enhanced), full-turn joints (UR5, limits ±π) wrap around instead of stopping at ±π', () => {
     const sk = new Skeleton(loadChain('ur5'));
     sk.setQ([3.1, 0.5, -1, 0.3, 0.2, 0]);
     const target = new Skeleton(loadChain('ur5'));
     target.setQ([-3.0, 0.5, -1, 0.3, 0.2, 0]); // 0.18 rad past +π
     const problem = makeProblem(sk, [{ position: Array.from(target.effectorPosition(0, new Float64Array(3))), rotation: rotationOf(target, 0) }]);
-    const result = solve(problem, dlsSolver, { tolerance: 1e-6, orientationTolerance: 1e-6 });
+    const result = solve(problem, dlsSolver, { ...ENHANCED, tolerance: 1e-6, orientationTolerance: 1e-6 });
     expect(result.status).toBe('converged');
     expect(result.iterations).toBeLessThan(10);
     expect(withinLimits(sk)).toBe(true);
     expect(sk.q[0]).toBeCloseTo(-3.0, 5);
   });
 
-  it('locked variables never move', () => {
+  it('locked variables never move (both variants)', () => {
     const sk = new Skeleton(loadChain('spatial7'));
-    for (const solver of SOLVERS) {
+    for (const solver of SOLVERS) for (const variant of VARIANTS) {
       sk.setQ([0.2, 0.3, -0.4, 0.5, 0.1, -0.2, 0.3]);
       const locked = [0, 1, 0, 0, 1, 0, 0];
       const problem = makeProblem(sk, [{ position: [0.6, 0.9, 0.5] }], [], locked);
-      solve(problem, solver, {});
+      solve(problem, solver, { variant });
       expect(sk.q[1]).toBe(0.3);
       expect(sk.q[4]).toBe(0.1);
     }
   });
 });
 
-describe('obstacles (DLS)', () => {
+describe('obstacles (DLS, the obstacle-avoidance layer)', () => {
   const jointInside = (sk: Skeleton, o: Obstacle) => {
     for (let i = 0; i < sk.jointCount; i++) {
       const b = 16 * i;
@@ -846,10 +874,10 @@ describe('obstacles (DLS)', () => {
     ['planar10', [1.0, 1.2, 0], 5, 0.12, false],
   ] as const;
   for (const [name, target, joint, radius, goesRound] of scenarios) {
-    it(`never puts a joint inside a sphere the plain solution goes through (${name}, target ${target}, r = ${radius} at joint ${joint})`, () => {
+    it(`enhanced: never puts a joint inside a sphere the plain solution goes through (${name}, target ${target}, r = ${radius} at joint ${joint})`, () => {
       const sk = new Skeleton(loadChain(name));
       // the plain solution, and a sphere around one of its joints (clear of the start)
-      const plain = solveFromZero(sk, [{ position: [...target] }], dlsSolver, {}).result;
+      const plain = solveFromZero(sk, [{ position: [...target] }], dlsSolver, ENHANCED).result;
       expect(plain.status).toBe('converged');
       const b = 16 * joint;
       const obstacle: Obstacle = { center: [sk.jointFrame[b + 12], sk.jointFrame[b + 13], sk.jointFrame[b + 14]], radius };
@@ -860,14 +888,14 @@ describe('obstacles (DLS)', () => {
       // with the obstacle
       const problem = makeProblem(sk, [{ position: [...target] }], [obstacle]);
       let inside = 0;
-      const result = solve(problem, dlsSolver, {}, { onStep: () => { if (jointInside(sk, obstacle)) inside++; } });
+      const result = solve(problem, dlsSolver, ENHANCED, { onStep: () => { if (jointInside(sk, obstacle)) inside++; } });
       expect(inside).toBe(0);
       expect(deepestPenetration(problem, linkSegments(sk), new Float64Array(6))).toBeLessThanOrEqual(0); // no link either
       expect(result.status === 'converged').toBe(goesRound);
     });
   }
 
-  it('on random chains, no link enters a sphere it started clear of (property)', () => {
+  it('on random chains, with the layer alone, no link enters a sphere it started clear of (property)', () => {
     fc.assert(fc.property(
       arbChain({ maxJoints: 6, limits: true }),
       fc.tuple(fc.double({ min: -2, max: 2, noNaN: true }), fc.double({ min: -2, max: 2, noNaN: true }), fc.double({ min: -2, max: 2, noNaN: true })),
@@ -879,7 +907,7 @@ describe('obstacles (DLS)', () => {
         const segments = linkSegments(sk);
         const ends = new Float64Array(6);
         fc.pre(deepestPenetration(problem, segments, ends) < 0);
-        const opts = withDefaults({});
+        const opts = withDefaults({ obstacleAvoidance: true });
         const ws = dlsSolver.createWorkspace(problem, opts);
         for (let k = 0; k < 20; k++) {
           dlsSolver.step(problem, ws, opts);
@@ -904,10 +932,11 @@ const arbProblem = arbChain({ maxJoints: 7, limits: true }).chain((chain) => {
     targets: fc.array(fc.tuple(fc.double({ min: -4, max: 4, noNaN: true }), fc.double({ min: -4, max: 4, noNaN: true }), fc.double({ min: -4, max: 4, noNaN: true })), { minLength: sk.effectorCount, maxLength: sk.effectorCount }),
     rotations: fc.array(fc.option(fc.tuple(fc.double({ min: -3, max: 3, noNaN: true }), fc.double({ min: -3, max: 3, noNaN: true }), fc.double({ min: -3, max: 3, noNaN: true }))), { minLength: sk.effectorCount, maxLength: sk.effectorCount }),
     options: fc.record({
+      variant: fc.constantFrom('lecture' as const, 'enhanced' as const),
       clampDistance: fc.constantFrom(Infinity, 0.5),
-      dampingMode: fc.constantFrom('adaptive' as const, 'fixed' as const),
+      adaptiveDamping: fc.constantFrom(undefined, 0, 0.3, 2),
       alphaMode: fc.constantFrom('optimal' as const, 'fixed' as const),
-      lambda: fc.constantFrom(0, 0.3, 2),
+      lambda: fc.constantFrom(0, 0.1, 2),
     }),
   });
 });
@@ -999,11 +1028,11 @@ describe('properties on random chains with limits', () => {
 });
 
 describe('workspaces: preallocated, reused, nothing allocated per iteration', () => {
-  for (const solver of SOLVERS) {
-    it(`${solver.name}: every step writes into the same arrays and returns the same trace`, () => {
+  for (const solver of SOLVERS) for (const variant of VARIANTS) {
+    it(`${solver.name} (${variant}): every step writes into the same arrays and returns the same trace`, () => {
       const sk = new Skeleton(loadChain('humanoid'));
       const problem = makeProblem(sk, [{ effector: 1, position: [0.3, 0.6, 1.2] }, { effector: 3, position: [0.2, 0.1, 0.2], rotation: [1, 0, 0, 0, 1, 0, 0, 0, 1] }], [{ center: [0.5, 0.5, 1.0], radius: 0.1 }]);
-      const opts = withDefaults({});
+      const opts = withDefaults({ variant });
       const ws = solver.createWorkspace(problem, opts) as JacobianWorkspace;
       const arrays = [ws.J, ws.e, ws.dq, ws.JJt, ws.factor, ws.blocked, ws.qBefore, ws.svd?.U, ws.svd?.V, ws.sigma];
       const first = solver.step(problem, ws, opts);
