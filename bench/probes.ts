@@ -3,8 +3,9 @@
  *   node --expose-gc --import tsx bench/probes.ts
  * - what V8 (this Node) allocates for Math.hypot(x, y, z), a TypedArray subarray and an options spread;
  * - the fixed cost of one `solve()` call that has nothing to do (the target is where the effector
- *   already is), beside the cost of one `step`, per solver, on planar3 and spatial7: on small chains
- *   the loop's own per-solve work is a large share of a solve that takes a few sweeps;
+ *   already is), beside the cost of one `step`, per solver and variant (lecture, enhanced), on planar3
+ *   and spatial7: on small chains the loop's own per-solve work is a large share of a solve that
+ *   takes a few sweeps;
  * - forward kinematics of snake1000 (a reset, and what every iteration ends with).
  * CPU time of this process, medians of batches.
  */
@@ -38,7 +39,8 @@ function bytesPerCall(f: () => void, n = 20_000): number {
 
 const v = new Float64Array([0.3, -1.2, 2.5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]);
 const sinkArr = new Float64Array(1);
-const opts = withDefaults({});
+const opts = withDefaults({ variant: 'enhanced' });
+const VARIANT_OPTIONS = { lecture: withDefaults({ variant: 'lecture' }), enhanced: opts };
 let keep: unknown = null;
 const result = () => ({ iterations: 3, status: 'converged', positionError: 1e-4, orientationError: 0 });
 const probes: [string, () => void][] = [
@@ -61,15 +63,15 @@ for (const chainName of ['planar3', 'spatial7']) {
   const here = makeProblem(sk, [{ position: [sk.effectorFrame[12], sk.effectorFrame[13], sk.effectorFrame[14]] }]);
   const target = makeProblem(sk, [{ position: loadTargets(chainName).reachable[0].position }]);
   console.log(`\n${chainName}: µs (CPU) per call        solve() with nothing to do   one step()   bytes per solve() with nothing to do`);
-  for (const name of names) {
+  for (const name of names) for (const [variant, o] of Object.entries(VARIANT_OPTIONS)) {
     const solver = SOLVERS[name];
-    const ws = solver.createWorkspace(target, opts);
+    const ws = solver.createWorkspace(target, o);
     const hooks = { workspace: ws };
-    const idle = () => { sk.setQ(zeros); solve(here, solver, opts, hooks); };
-    const step = () => { sk.setQ(zeros); solver.step(target, ws, opts); };
+    const idle = () => { sk.setQ(zeros); solve(here, solver, o, hooks); };
+    const step = () => { sk.setQ(zeros); solver.step(target, ws, o); };
     const reset = () => sk.setQ(zeros);
     const tReset = time(reset, 20_000);
-    console.log(`  ${name.padEnd(20)} ${(time(idle, 20_000) - tReset).toFixed(3).padStart(26)} ${(time(step, 5_000) - tReset).toFixed(3).padStart(12)} ${bytesPerCall(idle).toFixed(0).padStart(10)}`);
+    console.log(`  ${`${name} ${variant}`.padEnd(29)} ${(time(idle, 20_000) - tReset).toFixed(3).padStart(17)} ${(time(step, 5_000) - tReset).toFixed(3).padStart(12)} ${bytesPerCall(idle).toFixed(0).padStart(10)}`);
   }
 }
 

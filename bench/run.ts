@@ -2,9 +2,17 @@
  * `npm run bench` (node --expose-gc --import tsx bench/run.ts [options]): the project's solvers and
  * the peers of ../shared/bench/README.md (three.js CCDIKSolver, closed-chain-ik with its defaults
  * and tuned, FIK's FABRIK) on the same targets, in one run, one child process per configuration
- * (bench/worker.ts), then the scaling run on snakes of 10…1000 joints, the allocation run, the
- * real arms' full poses and the page weight of the build. Prints the tables and writes JSON (and
- * the tables as Markdown) to bench/results/.
+ * (bench/worker.ts), then the real arms' full poses, the scaling run on snakes of 10…1000 joints,
+ * the allocation run, the generated mixed chains (prismatic joints, tilted origins, limits) and the
+ * page weight of the build. Prints the tables and writes JSON (and the tables as Markdown) to
+ * bench/results/.
+ *
+ * Every iterative solver of ours runs in both variants (src/core/ik/registry.ts), each named:
+ * 'lecture' (the published update alone; the core's default) and 'enhanced' (every layer on). The
+ * lecture variant is compared with the peer running the same algorithm (CCD with three.js
+ * CCDIKSolver, FABRIK with FIK), the enhanced variant with every peer; the arms' poses run the
+ * enhanced variant with 0, 20 and 100 restarts and the lecture variant with 0 and 20 (its step with
+ * the restarts layer alone).
  *
  * Options:
  *   --quick            a few targets per chain, short timing (the smoke test uses it); writes to bench/results/quick/
@@ -12,7 +20,9 @@
  *   --chains a,b       position chains (default: planar2 planar3 planar4 planar10 spatial7 snake100 snake1000)
  *   --solvers a,b      our solvers (default: all that apply; "none" for none)
  *   --peers a,b        three-ccd, cci-default, cci-tuned, fik (default: all; "none" for none)
- *   --only a,b         sections: position, pose, scale, alloc, pages (default: all; --quick: all but pages)
+ *   --variants a,b     lecture, enhanced (default: both)
+ *   --mixed N          how many generated mixed chains (default 8; --quick: 2)
+ *   --only a,b         sections: position, pose, scale, alloc, mixed, pages (default: all; --quick: all but pages)
  *   --sizes a,b        snake sizes of the scaling run (default 10,30,100,300,1000)
  *   --no-build         page weight of the dist/ already there (default: npm run build first)
  *   --out DIR          where to write the JSON (default bench/results, or bench/results/quick with --quick)
@@ -25,24 +35,34 @@ import { existsSync, mkdirSync, readdirSync, readFileSync, statSync, writeFileSy
 import { availableParallelism, cpus, loadavg, totalmem } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { BENCH_DIR, POSE_CHAINS, POSITION_CHAINS, ROOT_DIR, SNAKE_SIZES, TARGET_DIR } from './lib/chains';
-import { PEERS, type AllocConfig, type AllocResult, type Budget, type PoseResult, type PositionResult, type ScaleResult, type WorkerConfig, type WorkerResult } from './lib/config';
+import { PEERS, VARIANTS, type AllocConfig, type AllocResult, type Budget, type PoseResult, type PositionResult, type ScaleResult, type Variant, type WorkerConfig, type WorkerResult } from './lib/config';
+import { MIXED_CHAINS, mixedChainName } from './lib/mixedChains';
+import { loadBaseline } from './lib/baseline';
 import { measurePages, type PageWeight } from './lib/pages';
-import { LEGEND, allocTable, goalsTable, markdownTable, overviewTable, pagesTable, poseTable, positionTables, scaleTable, textTable, type Table } from './lib/report';
-import { evaluateGoals, summarizePose, summarizePosition, summarizeScale, type Goal, type PoseSummary, type PositionSummary, type ScaleSummary } from './lib/summary';
+import { LEGEND, allocTable, enhancedVsPeerTable, goalsTable, lectureVsPeerTable, markdownTable, mixedTable, overviewTable, pagesTable, poseTable, positionTables, scaleTable, textTable, type Table } from './lib/report';
+import { evaluateGoals, isMixed, nameLegacyVariants, summarizePose, summarizePosition, summarizeScale, type Goal, type PoseSummary, type PositionSummary, type ScaleSummary } from './lib/summary';
 import { KNOWN_CAUSES } from './lib/causes';
 
-type Section = 'position' | 'pose' | 'scale' | 'alloc' | 'pages';
-const SECTIONS: Section[] = ['position', 'pose', 'scale', 'alloc', 'pages'];
+type Section = 'position' | 'pose' | 'scale' | 'alloc' | 'mixed' | 'pages';
+const SECTIONS: Section[] = ['position', 'pose', 'scale', 'alloc', 'mixed', 'pages'];
 
-/** Our solvers on position chains ('analytic' only where it applies: two links). */
+/** Our iterative solvers on position chains, each in both variants ('analytic', which has one behaviour, only where it applies: two links). */
 const OUR_POSITION_SOLVERS = ['ccd', 'jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls', 'fabrik'];
 const POSE_SOLVERS = ['dls', 'sdls', 'pseudo-inverse'];
 // 100 restarts: what the published solvers' time budgets amount to (TRAC-IK: 5 ms), for the 99.9 % goal
-const POSE_RESTARTS = [0, 20, 100];
+const POSE_RESTARTS: Record<Variant, number[]> = { enhanced: [0, 20, 100], lecture: [0, 20] };
 const SCALE_SOLVERS = ['ccd', 'dls', 'sdls', 'fabrik'];
 const ALLOC_SOLVERS = ['analytic', 'ccd', 'jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls', 'fabrik'];
+/** The mixed chains' goal compares CCD with the Jacobian methods' DLS. */
+const MIXED_SOLVERS = ['ccd', 'dls'];
 
-const BUDGET: Budget = { seconds: 1.5, minPasses: 3, maxPasses: 15, warmupSeconds: 0.3, warmupPasses: 1 };
+/**
+ * The peers' protocol (issue 12: "warm-up, median of 5 passes"): warm-up of at least 1000 solves (and
+ * 0.3 s), then at least 5 timing passes (as many as fit in 1.5 s, at most 15), the per-target median kept.
+ */
+const BUDGET: Budget = { seconds: 1.5, minPasses: 5, maxPasses: 15, warmupSeconds: 0.3, warmupPasses: 1, warmupSolves: 1000 };
+/** The mixed chains are about success: a shorter timing. */
+const MIXED_BUDGET: Budget = { seconds: 0.5, minPasses: 3, maxPasses: 5, warmupSeconds: 0.1, warmupPasses: 1 };
 /** For peers that take seconds a pass: the counted pass is the warm-up, then as few timing passes as the budget allows. */
 const HEAVY: Partial<Budget> = { minPasses: 1, warmupPasses: 0, warmupSeconds: 0 };
 const QUICK_BUDGET: Budget = { seconds: 0.05, minPasses: 1, maxPasses: 2, warmupSeconds: 0, warmupPasses: 1 };
@@ -57,7 +77,8 @@ const CAPS: Record<string, { reachable?: number; unreachable?: number; timeUnrea
   // ours on snake1000: every target solved once for the figures; times over the reachable ones and
   // the first 20 unreachable (an unreachable target runs all 100 iterations)
   ...Object.fromEntries(OUR_POSITION_SOLVERS.map((s) => [`snake1000/${s}`, { timeUnreachable: 20, budget: { minPasses: 2, warmupPasses: 0 } }])),
-  'snake100/three-ccd': { unreachable: 20, budget: { minPasses: 2, warmupPasses: 0 } },
+  // three.js on snake100 takes the full protocol (≈ 1000 solves of warm-up, 5 passes): a goal compares lecture CCD with it
+  'snake100/three-ccd': { unreachable: 20 },
   'snake100/cci-default': { reachable: 100, unreachable: 20, budget: { ...HEAVY, minPasses: 2 } },
   'snake100/cci-tuned': { reachable: 100, unreachable: 20, budget: { ...HEAVY, minPasses: 2 } },
   'snake1000/three-ccd': { reachable: 5, unreachable: 0, budget: { ...HEAVY, seconds: 0 } },
@@ -66,14 +87,14 @@ const CAPS: Record<string, { reachable?: number; unreachable?: number; timeUnrea
 };
 
 interface Args {
-  quick: boolean; targets?: number; chains: string[]; solvers?: string[]; peers: string[];
-  sections: Set<Section>; sizes: number[]; build: boolean; out: string; list: boolean;
+  quick: boolean; targets?: number; chains: string[]; solvers?: string[]; peers: string[]; variants: Variant[];
+  sections: Set<Section>; sizes: number[]; mixed: number; build: boolean; out: string; list: boolean;
 }
 
 function parseArgs(argv: string[]): Args {
   const get = (name: string) => { const i = argv.indexOf(name); return i >= 0 ? argv[i + 1] : undefined; };
   const list = (name: string) => { const v = get(name); return v === undefined ? undefined : v === 'none' ? [] : v.split(',').map((s) => s.trim()).filter(Boolean); };
-  const known = new Set(['--report', '--quick', '--targets', '--chains', '--solvers', '--peers', '--only', '--sizes', '--no-build', '--out', '--list', '--help']);
+  const known = new Set(['--report', '--quick', '--targets', '--chains', '--solvers', '--peers', '--variants', '--mixed', '--only', '--sizes', '--no-build', '--out', '--list', '--help']);
   for (const a of argv) if (a.startsWith('--') && !known.has(a)) throw new Error(`unknown option ${a} (see the top of bench/run.ts)`);
   if (argv.includes('--help')) {
     process.stdout.write(readFileSync(new URL(import.meta.url), 'utf8').split('*/')[0] + '*/\n');
@@ -83,6 +104,8 @@ function parseArgs(argv: string[]): Args {
   const targetsArg = get('--targets');
   const peers = list('--peers') ?? [...PEERS];
   for (const p of peers) if (!(PEERS as readonly string[]).includes(p)) throw new Error(`unknown peer ${p}; peers: ${PEERS.join(', ')}`);
+  const variants = (list('--variants') ?? [...VARIANTS]) as Variant[];
+  for (const v of variants) if (!(VARIANTS as readonly string[]).includes(v)) throw new Error(`unknown variant ${v}; variants: ${VARIANTS.join(', ')}`);
   const only = list('--only') as Section[] | undefined;
   for (const s of only ?? []) if (!SECTIONS.includes(s)) throw new Error(`unknown section ${s}; sections: ${SECTIONS.join(', ')}`);
   return {
@@ -91,6 +114,8 @@ function parseArgs(argv: string[]): Args {
     chains: list('--chains') ?? [...POSITION_CHAINS],
     solvers: list('--solvers'),
     peers,
+    variants,
+    mixed: get('--mixed') !== undefined ? Number(get('--mixed')) : quick ? 2 : MIXED_CHAINS,
     sections: new Set(only ?? (quick ? SECTIONS.filter((s) => s !== 'pages') : SECTIONS)),
     sizes: (list('--sizes') ?? (quick ? ['10', '30', '100'] : SNAKE_SIZES.map(String))).map(Number),
     build: !argv.includes('--no-build'),
@@ -104,40 +129,50 @@ function buildConfigs(args: Args, ours: string[]): WorkerConfig[] {
   const budget = (extra?: Partial<Budget>): Budget => (args.quick ? { ...QUICK_BUDGET } : { ...BUDGET, ...extra });
   const pick = (wanted: string[]) => wanted.filter((s) => ours.includes(s) && (!args.solvers || args.solvers.includes(s)));
   const cap = (n: number | undefined) => (args.targets === undefined ? n : n === undefined ? args.targets : Math.min(n, args.targets));
+  // each iterative solver of ours once per variant asked for; the analytic solver and the peers once
+  const variantsOf = (solver: string): (Variant | undefined)[] => (solver === 'analytic' || (PEERS as readonly string[]).includes(solver) ? [undefined] : args.variants);
   if (args.sections.has('position')) {
     for (const chain of args.chains) {
       const solvers = [...pick(chain === 'planar2' ? ['analytic', ...OUR_POSITION_SOLVERS] : OUR_POSITION_SOLVERS), ...args.peers];
-      for (const solver of solvers) {
+      for (const solver of solvers) for (const variant of variantsOf(solver)) {
         const c = CAPS[`${chain}/${solver}`] ?? {};
-        configs.push({ kind: 'position', chain, solver, reachable: cap(c.reachable), unreachable: cap(c.unreachable), timeUnreachable: c.timeUnreachable, budget: budget(c.budget) });
+        configs.push({ kind: 'position', chain, solver, ...(variant ? { variant } : {}), reachable: cap(c.reachable), unreachable: cap(c.unreachable), timeUnreachable: c.timeUnreachable, budget: budget(c.budget) });
       }
     }
   }
   if (args.sections.has('pose')) {
-    for (const chain of POSE_CHAINS) for (const solver of pick(POSE_SOLVERS)) for (const restarts of POSE_RESTARTS) {
-      configs.push({ kind: 'pose', chain, solver, restarts, count: args.targets, budget: budget() });
+    for (const chain of POSE_CHAINS) for (const solver of pick(POSE_SOLVERS)) for (const variant of args.variants) for (const restarts of POSE_RESTARTS[variant]) {
+      configs.push({ kind: 'pose', chain, solver, variant, restarts, count: args.targets, budget: budget() });
     }
   }
   if (args.sections.has('scale')) {
-    for (const solver of pick(SCALE_SOLVERS)) for (const n of args.sizes) {
-      configs.push({ kind: 'scale', n, solver, targets: args.quick ? 2 : 20, steps: 10, budget: args.quick ? { ...QUICK_BUDGET } : { seconds: 1, minPasses: 3, maxPasses: 25, warmupSeconds: 0.3, warmupPasses: 1 } });
+    for (const solver of pick(SCALE_SOLVERS)) for (const variant of args.variants) for (const n of args.sizes) {
+      configs.push({ kind: 'scale', n, solver, variant, targets: args.quick ? 2 : 20, steps: 10, budget: args.quick ? { ...QUICK_BUDGET } : { seconds: 1, minPasses: 3, maxPasses: 25, warmupSeconds: 0.3, warmupPasses: 1 } });
     }
   }
   if (args.sections.has('alloc')) {
-    for (const solver of pick(ALLOC_SOLVERS)) {
+    for (const solver of pick(ALLOC_SOLVERS)) for (const variant of variantsOf(solver)) {
       const k = args.quick ? 0.02 : 1;
       const runs: AllocConfig['runs'] = solver === 'analytic'
         ? [{ chain: 'planar2', iterations: 1e5 * k, pose: false }]
         : [{ chain: 'spatial7', iterations: 1e5 * k, pose: false }, { chain: 'snake100', iterations: 2e4 * k, pose: false }];
       if (['ccd', 'jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls'].includes(solver)) runs.push({ chain: 'puma560', iterations: 1e5 * k, pose: true });
-      configs.push({ kind: 'alloc', solver, runs });
+      configs.push({ kind: 'alloc', solver, ...(variant ? { variant } : {}), runs });
+    }
+  }
+  if (args.sections.has('mixed')) {
+    for (let seed = 1; seed <= args.mixed; seed++) for (const solver of pick(MIXED_SOLVERS)) for (const variant of args.variants) {
+      configs.push({ kind: 'position', chain: mixedChainName(seed), solver, variant, reachable: args.targets, unreachable: 0, budget: args.quick ? { ...QUICK_BUDGET } : { ...MIXED_BUDGET } });
     }
   }
   return configs;
 }
 
-const describe = (c: WorkerConfig) => c.kind === 'position' ? `position ${c.chain} ${c.solver}` : c.kind === 'pose' ? `pose ${c.chain} ${c.solver} restarts=${c.restarts}`
-  : c.kind === 'scale' ? `scale snake${c.n} ${c.solver}` : `alloc ${c.solver}`;
+const describe = (c: WorkerConfig) => {
+  const v = 'variant' in c && c.variant ? ` ${c.variant}` : '';
+  return c.kind === 'position' ? `position ${c.chain} ${c.solver}${v}` : c.kind === 'pose' ? `pose ${c.chain} ${c.solver}${v} restarts=${c.restarts}`
+    : c.kind === 'scale' ? `scale snake${c.n} ${c.solver}${v}` : `alloc ${c.solver}${v}`;
+};
 
 function runWorker(cfg: WorkerConfig): Promise<WorkerResult> {
   return new Promise((resolvePromise, reject) => {
@@ -270,7 +305,7 @@ async function main(): Promise<void> {
     ...(changed ? [changed] : []),
   ];
   const run: SavedRun = {
-    format: 'kinematics-bench/1',
+    format: 'kinematics-bench/2',
     started: started.toISOString(),
     seconds: (Date.now() - t0) / 1000,
     quick: args.quick,
@@ -286,9 +321,12 @@ async function main(): Promise<void> {
   if (failures.length) process.exitCode = 1;
 }
 
-/** What bench/results/latest.json holds. */
+/**
+ * What bench/results/latest.json holds. Format 2 names each configuration's variant; a format-1 file
+ * (before the variants) ran today's enhanced behaviour as the default, and reads as such (--report).
+ */
 interface SavedRun {
-  format: 'kinematics-bench/1';
+  format: 'kinematics-bench/1' | 'kinematics-bench/2';
   started: string;
   seconds: number;
   quick: boolean;
@@ -303,26 +341,31 @@ interface SavedRun {
 
 /** Summaries, goals and tables from a run's raw results: printed, and written as latest.json and latest.md in `out`. */
 function report(run: SavedRun, out: string): void {
-  const results = run.raw;
+  // a run from before the variants ran today's enhanced variant by default
+  const results = run.format === 'kinematics-bench/1' ? nameLegacyVariants(run.raw) : run.raw;
   const chains = run.args.chains;
   const position = summarizePosition(results.filter((r): r is PositionResult => r.kind === 'position'));
   const pose = summarizePose(results.filter((r): r is PoseResult => r.kind === 'pose'));
   const scale = summarizeScale(results.filter((r): r is ScaleResult => r.kind === 'scale'));
   const alloc = results.filter((r): r is AllocResult => r.kind === 'alloc');
   const pages = run.summary.pages;
-  const goals = evaluateGoals(position, scale, alloc, pages, pose);
+  const goals = evaluateGoals(position, scale, alloc, pages, pose, loadBaseline());
   const info = run.machine;
+  const shared = position.filter((s) => !isMixed(s));
 
   const tables: Table[] = [
-    ...(position.length ? [overviewTable(position, chains)] : []),
-    ...positionTables(position, chains),
+    ...(shared.length ? [overviewTable(shared, chains)] : []),
+    ...[lectureVsPeerTable(shared, chains), enhancedVsPeerTable(shared, chains)].filter((t): t is Table => t !== null),
+    ...positionTables(shared, chains),
     ...(pose.length ? [poseTable(pose)] : []),
     ...(scale.length ? [scaleTable(scale)] : []),
     ...(alloc.length ? [allocTable(alloc)] : []),
+    ...[mixedTable(position)].filter((t): t is Table => t !== null),
     ...(pages ? [pagesTable(pages)] : []),
     ...(goals.length ? [goalsTable(goals, KNOWN_CAUSES)] : []),
   ];
-  const iterationMeaning = [...new Map(position.map((s) => [s.solver, s.iteration])).entries()].map(([s, it]) => `${s}: ${it}`);
+  const meaning = new Map(position.map((s) => [s.id, s.iteration]));
+  const iterationMeaning = [...meaning.entries()].map(([s, it]) => `${s}: ${it}`);
   const peerSettings = [...new Map(position.filter((s) => s.peer).map((s) => [s.solver, `${s.label} — ${JSON.stringify(s.settings)}`])).entries()].map(([s, d]) => `${s}: ${d}`);
   const header = [
     `Kinematics playground benchmark — ${run.started}${run.quick ? ' (quick: a few targets, short timing; not for comparison)' : ''}`,
@@ -341,7 +384,7 @@ function report(run: SavedRun, out: string): void {
   console.log(text);
 
   mkdirSync(out, { recursive: true });
-  const json: SavedRun = { ...run, summary: { position, pose, scale, alloc, pages, goals }, iterationMeaning: Object.fromEntries(position.map((s) => [s.solver, s.iteration])) };
+  const json: SavedRun = { ...run, summary: { position, pose, scale, alloc, pages, goals }, iterationMeaning: Object.fromEntries(meaning) };
   writeFileSync(join(out, 'latest.json'), JSON.stringify(json));
   writeFileSync(join(out, 'latest.md'), [...header.map((h) => `${h}  `), '', ...LEGEND.map((l) => `- ${l}`), '', ...tables.map((t) => markdownTable(t) + '\n'),
     '**What one iteration is**', '', ...iterationMeaning.map((l) => `- ${l}`), '', '**Peers as run**', '', ...peerSettings.map((l) => `- ${l}`),

@@ -5,22 +5,23 @@
  *
  * Timing protocol, the same for our solvers and the peers: a counted pass (iterations, errors, NaN,
  * limits; peers count through wrappers), then warm-up passes without counting (at least one, at
- * least `warmupSeconds`), then timing passes (as many as fit in `seconds`, within [minPasses,
+ * least `warmupSeconds` and at least `warmupSolves` solves), then timing passes (as many as fit in `seconds`, within [minPasses,
  * maxPasses]), each after a full GC; every solve is timed on its own with performance.now() and the
  * per-target median over the passes is kept. Every solve starts from all joint variables zero, and
- * the reset is inside the timed region for everyone.
+ * the reset is inside the timed region for everyone. Our iterative solvers run in the variant the
+ * config names (`variant`: 'lecture' or 'enhanced'; the core's own default is the lecture variant).
  */
 import { loadavg } from 'node:os';
 import { performance, PerformanceObserver } from 'node:perf_hooks';
 import { closestReachableDistance, firstCases, loadChain, loadTargets } from './lib/chains';
-import type { AllocConfig, AllocResult, AllocRun, Budget, PoseConfig, PoseResult, PositionConfig, PositionResult, ScaleConfig, ScaleResult, WorkerConfig, WorkerResult } from './lib/config';
+import type { AllocConfig, AllocResult, AllocRun, Budget, PoseConfig, PoseResult, PositionConfig, PositionResult, ScaleConfig, ScaleResult, Variant, WorkerConfig, WorkerResult } from './lib/config';
 import { medianOverPasses } from './lib/stats';
 import type { PositionAdapter } from './adapters/types';
 import type { ChainDescription } from '../src/core/chain/types';
 
 const gc: () => void = (globalThis as { gc?: () => void }).gc ?? (() => { throw new Error('run the worker with node --expose-gc'); });
 
-async function makeAdapter(solver: string, chain: ChainDescription, targets: Float64Array[], options: Record<string, unknown> = {}): Promise<PositionAdapter> {
+async function makeAdapter(solver: string, variant: Variant | null, chain: ChainDescription, targets: Float64Array[], options: Record<string, unknown> = {}): Promise<PositionAdapter> {
   switch (solver) {
     case 'three-ccd': return (await import('./adapters/threeCcd')).threeCcdAdapter(chain, targets);
     case 'cci-default': return (await import('./adapters/closedChainIk')).closedChainIkAdapter('default', chain, targets);
@@ -28,7 +29,7 @@ async function makeAdapter(solver: string, chain: ChainDescription, targets: Flo
     case 'fik': return (await import('./adapters/fik')).fikAdapter(chain, targets);
     default: {
       const { oursAdapter } = await import('./adapters/ours');
-      return oursAdapter(solver as Parameters<typeof oursAdapter>[0], chain, targets, options);
+      return oursAdapter(solver as Parameters<typeof oursAdapter>[0], variant, chain, targets, options);
     }
   }
 }
@@ -66,7 +67,8 @@ function timePasses(count: number, run: (i: number) => void, budget: Budget, aft
   const start = performance.now();
   const warmUs = new Float64Array(count).fill(NaN);
   let warm = 0;
-  while (warm < (budget.warmupPasses ?? 1) || (performance.now() - start < budget.warmupSeconds * 1000 && warm < 1000)) {
+  const enough = () => warm >= (budget.warmupPasses ?? 1) && warm * count >= (budget.warmupSolves ?? 0);
+  while (!enough() || (performance.now() - start < budget.warmupSeconds * 1000 && warm < 1000)) {
     for (let i = 0; i < count; i++) { const t0 = performance.now(); run(i); warmUs[i] = (performance.now() - t0) * 1000; }
     warm++;
   }
@@ -100,7 +102,8 @@ async function runPosition(cfg: PositionConfig): Promise<PositionResult> {
   const unreach = firstCases(file.unreachable, cfg.unreachable);
   const cases = [...reach, ...unreach];
   const targets = cases.map((c) => Float64Array.from(c.position));
-  const adapter = await makeAdapter(cfg.solver, chain, targets, cfg.options);
+  const variant = cfg.variant ?? null;
+  const adapter = await makeAdapter(cfg.solver, variant, chain, targets, cfg.options);
   const nR = reach.length;
   const iterations: number[] = [], error: number[] = [];
   const finalPos = targets.map(() => new Float64Array(3));
@@ -134,6 +137,7 @@ async function runPosition(cfg: PositionConfig): Promise<PositionResult> {
     kind: 'position',
     chain: cfg.chain,
     solver: cfg.solver,
+    variant,
     label: adapter.label,
     iteration: adapter.iteration,
     joints: adapter.joints,
@@ -159,12 +163,12 @@ async function runPose(cfg: PoseConfig): Promise<PoseResult> {
   const solver = ik.SOLVERS[cfg.solver as keyof typeof ik.SOLVERS];
   if (!solver) throw new Error(`unknown solver ${cfg.solver}`);
   const tol = 1e-5;
-  const opts = ik.withDefaults({ tolerance: tol, orientationTolerance: tol, restarts: cfg.restarts, seed: 1 });
+  const opts = ik.withDefaults({ variant: cfg.variant, tolerance: tol, orientationTolerance: tol, restarts: cfg.restarts, seed: 1 });
   const problems = cases.map((c) => ik.makeProblem(sk, [{ position: c.position, rotation: c.rotation }]));
   const workspace = solver.createWorkspace(problems[0], opts);
   const zeros = new Float64Array(sk.dof);
   const out: PoseResult = {
-    kind: 'pose', chain: cfg.chain, solver: cfg.solver, restarts: cfg.restarts, passes: 0, count: cases.length,
+    kind: 'pose', chain: cfg.chain, solver: cfg.solver, variant: cfg.variant, restarts: cfg.restarts, passes: 0, count: cases.length,
     success: [], iterations: [], restartsUsed: [], positionError: [], orientationError: [], timeUs: [], nanCount: 0, limitViolations: 0,
   };
   let steps = 0;
@@ -197,7 +201,7 @@ async function runScale(cfg: ScaleConfig): Promise<ScaleResult> {
   const sk = new Skeleton(loadChain(name));
   const cases = firstCases(loadTargets(name).reachable, cfg.targets);
   const solver = ik.SOLVERS[cfg.solver as keyof typeof ik.SOLVERS];
-  const opts = ik.withDefaults(cfg.options ?? {});
+  const opts = ik.withDefaults({ variant: cfg.variant, ...cfg.options });
   const problems = cases.map((c) => ik.makeProblem(sk, [{ position: c.position }]));
   const workspace = solver.createWorkspace(problems[0], opts);
   const zeros = new Float64Array(sk.dof);
@@ -208,7 +212,7 @@ async function runScale(cfg: ScaleConfig): Promise<ScaleResult> {
   }, cfg.budget);
   const resetOnly = timePasses(problems.length, () => sk.setQ(zeros), { ...cfg.budget, seconds: cfg.budget.seconds / 4 });
   return {
-    kind: 'scale', n: cfg.n, solver: cfg.solver, steps: cfg.steps, passes: withSteps.passes, targets: problems.length,
+    kind: 'scale', n: cfg.n, solver: cfg.solver, variant: cfg.variant, steps: cfg.steps, passes: withSteps.passes, targets: problems.length,
     stepsTimeUs: withSteps.timeUs.map((t, i) => t - resetOnly.timeUs[i]),
     stepsWallUs: withSteps.wallUs.map((t, i) => t - resetOnly.wallUs[i]),
     resetUs: resetOnly.timeUs,
@@ -223,7 +227,7 @@ async function runAlloc(cfg: AllocConfig): Promise<AllocResult> {
   for (const run of cfg.runs) {
     const sk = new Skeleton(loadChain(run.chain));
     const cases = loadTargets(run.chain).reachable.slice(0, 50);
-    const opts = ik.withDefaults(run.pose ? { tolerance: 1e-5, orientationTolerance: 1e-5 } : {});
+    const opts = ik.withDefaults({ variant: cfg.variant, ...(run.pose ? { tolerance: 1e-5, orientationTolerance: 1e-5 } : {}) });
     const problems = cases.map((c) => ik.makeProblem(sk, [{ position: c.position, rotation: run.pose ? c.rotation : null }]));
     const workspace = solver.createWorkspace(problems[0], opts);
     // steady state: 25 steps towards a target, then the next target from the straight start. The
@@ -245,7 +249,7 @@ async function runAlloc(cfg: AllocConfig): Promise<AllocResult> {
       bytesPerIteration: Math.max(0, measured.bytesPerIteration - (Number.isFinite(base.bytesPerIteration) ? base.bytesPerIteration : 0)),
     });
   }
-  return { kind: 'alloc', solver: cfg.solver, runs };
+  return { kind: 'alloc', solver: cfg.solver, variant: cfg.variant ?? null, runs };
 }
 
 /**

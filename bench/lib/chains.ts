@@ -9,6 +9,7 @@ import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseChain } from '../../src/core/chain/validate';
 import type { ChainDescription, JointDescription } from '../../src/core/chain/types';
+import { generateMixedChain, generateMixedTargets, isMixedChain } from './mixedChains';
 
 export const BENCH_DIR = join(dirname(fileURLToPath(import.meta.url)), '..');
 export const ROOT_DIR = join(BENCH_DIR, '..');
@@ -60,8 +61,9 @@ export function generateSnake(n: number): ChainDescription {
   });
 }
 
-/** A preset chain from public/chains/, or a generated snake (snakeN) when no file has that name. */
+/** A preset chain from public/chains/, a generated snake (snakeN) when no file has that name, or a generated mixed chain (mixed<n>-<seed>, ./mixedChains.ts). */
 export function loadChain(name: string): ChainDescription {
+  if (isMixedChain(name)) return generateMixedChain(name);
   const path = join(CHAIN_DIR, `${name}.json`);
   if (existsSync(path)) return parseChain(readFileSync(path, 'utf8'), name);
   const snake = /^snake(\d+)$/.exec(name);
@@ -71,9 +73,11 @@ export function loadChain(name: string): ChainDescription {
 
 /**
  * The targets of a chain. The generated snakes have no file: they use snake100's (same reach, 5 m),
- * which the scaling run needs only as directions to move in.
+ * which the scaling run needs only as directions to move in. The mixed chains' targets are generated
+ * with them (reachable only).
  */
 export function loadTargets(chain: string): TargetFile {
+  if (isMixedChain(chain)) return generateMixedTargets(chain);
   const own = join(TARGET_DIR, `${chain}.json`);
   const path = existsSync(own) ? own : /^snake\d+$/.test(chain) ? join(TARGET_DIR, 'snake100.json') : own;
   const file = JSON.parse(readFileSync(path, 'utf8')) as TargetFile;

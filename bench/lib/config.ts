@@ -3,6 +3,14 @@
 export const PEERS = ['three-ccd', 'cci-default', 'cci-tuned', 'fik'] as const;
 export type PeerName = (typeof PEERS)[number];
 
+/**
+ * Which variant of our iterative solvers a configuration runs (src/core/ik/registry.ts): 'lecture',
+ * the published update alone, or 'enhanced', every layer on. The benchmark always says which: the
+ * core's default is the lecture variant. The analytic solver and the peers have none (null).
+ */
+export const VARIANTS = ['lecture', 'enhanced'] as const;
+export type Variant = (typeof VARIANTS)[number];
+
 /** Time budget knobs shared by every measuring config. */
 export interface Budget {
   /** seconds of timing passes to aim for (after warm-up) */
@@ -12,6 +20,8 @@ export interface Budget {
   /** warm-up without counting: at least `warmupPasses` passes (default 1) and at least `warmupSeconds` */
   warmupSeconds: number;
   warmupPasses?: number;
+  /** and at least this many solves (whole passes; the peers' protocol warms up on about a thousand) */
+  warmupSolves?: number;
 }
 
 /** Success rate, iterations and times of one solver (ours or a peer) on one position chain. */
@@ -24,7 +34,9 @@ export interface PositionConfig {
   unreachable?: number;
   /** time only the first N of those unreachable targets (all are still solved once, for accuracy) */
   timeUnreachable?: number;
-  /** our solvers only: options over the defaults (investigations; `npm run bench` uses the defaults) */
+  /** our iterative solvers: the variant (absent for the peers and the analytic solver) */
+  variant?: Variant;
+  /** our solvers only: options over the variant's preset (investigations; `npm run bench` sets none) */
   options?: Record<string, unknown>;
   budget: Budget;
 }
@@ -34,6 +46,8 @@ export interface PoseConfig {
   kind: 'pose';
   chain: string;
   solver: string;
+  variant: Variant;
+  /** the restarts layer (a count; the lecture variant has it off, so lecture + restarts is that layer alone) */
   restarts: number;
   count?: number;
   budget: Budget;
@@ -44,9 +58,10 @@ export interface ScaleConfig {
   kind: 'scale';
   n: number;
   solver: string;
+  variant: Variant;
   targets: number;
   steps: number;
-  /** options over the defaults (investigations only) */
+  /** options over the variant's preset (investigations only) */
   options?: Record<string, unknown>;
   budget: Budget;
 }
@@ -55,6 +70,8 @@ export interface ScaleConfig {
 export interface AllocConfig {
   kind: 'alloc';
   solver: string;
+  /** absent for the analytic solver */
+  variant?: Variant;
   /** chain name → iterations to measure over; pose chains get full-pose goals */
   runs: { chain: string; iterations: number; pose: boolean }[];
 }
@@ -66,6 +83,8 @@ export interface PositionResult {
   kind: 'position';
   chain: string;
   solver: string;
+  /** null for the peers and the analytic solver */
+  variant: Variant | null;
   label: string;
   iteration: string;
   joints: 'hinges' | 'ball joints';
@@ -92,6 +111,7 @@ export interface PoseResult {
   kind: 'pose';
   chain: string;
   solver: string;
+  variant: Variant;
   restarts: number;
   passes: number;
   count: number;
@@ -112,6 +132,7 @@ export interface ScaleResult {
   kind: 'scale';
   n: number;
   solver: string;
+  variant: Variant;
   steps: number;
   passes: number;
   targets: number;
@@ -139,7 +160,7 @@ export interface AllocRun {
   chunksWithGc: number;
 }
 
-export interface AllocResult { kind: 'alloc'; solver: string; runs: AllocRun[] }
+export interface AllocResult { kind: 'alloc'; solver: string; variant: Variant | null; runs: AllocRun[] }
 
 /** The 1-minute load average when the worker started and ended (the machine is shared: say how busy it was). */
 export interface LoadInfo { start: number; end: number; seconds: number }
