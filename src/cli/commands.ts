@@ -11,12 +11,16 @@
  *                                                               → {"results": [{q, iterations, positionError, orientationError?, status, microseconds, path?}]}
  *             options.variant: "lecture" (default) | "enhanced"; every layer by its name (../core/ik/registry.ts)
  *
- * A `chain` is a chain object, a path to a chain file, or the name of a shipped preset (public/chains).
+ *   convert:  {"urdf": "<URDF text>"}                          → {"chain": {kinematics-chain/1}, "notes"?: [...]}
+ *
+ * A `chain` is a chain object, {"urdf": "<URDF text>"}, a path to a chain file or a .urdf file, or the
+ * name of a shipped preset (public/chains).
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseChain, ChainError } from '../core/chain/validate';
+import { convertUrdf, UrdfError } from '../core/chain/urdf';
 import { Skeleton } from '../core/chain/skeleton';
 import { analyticJacobian } from '../core/chain/jacobian';
 import { rotationRows } from '../core/math/transform';
@@ -39,22 +43,51 @@ function asObject(value: unknown, what: string): Json {
   return value as Json;
 }
 
-/** Reads the `chain` field: an object, a file path, or a preset name. */
+/** Reads the `chain` field: an object, `{"urdf": "<text>"}`, a path to a chain or .urdf file, or a preset name. */
 export function loadChainField(value: unknown): Skeleton {
-  if (value === undefined) throw new InputError('missing field "chain" (a chain object, a path to a chain file, or a preset name)');
+  if (value === undefined) throw new InputError('missing field "chain" (a chain object, {"urdf": "<URDF text>"}, a path to a chain or .urdf file, or a preset name)');
   let source: string | undefined;
   let input: unknown = value;
-  if (typeof value === 'string') {
+  if (typeof value === 'object' && value !== null && !Array.isArray(value) && 'urdf' in value) {
+    input = urdfChain((value as Json).urdf, 'field "chain.urdf"');
+  } else if (typeof value === 'string') {
     const candidates = [resolve(value), join(PRESET_DIR, `${value}.json`)];
     const path = candidates.find((p) => existsSync(p));
-    if (!path) throw new InputError(`chain file not found: ${JSON.stringify(value)} (give a path to a kinematics-chain/1 file or a preset name)`);
+    if (!path) throw new InputError(`chain file not found: ${JSON.stringify(value)} (give a path to a kinematics-chain/1 or .urdf file, or a preset name)`);
     source = value;
     input = readFileSync(path, 'utf8');
+    if (/\.urdf$/i.test(path)) input = urdfChain(input, `URDF file ${JSON.stringify(value)}`);
   }
   try {
     return new Skeleton(parseChain(input, source));
   } catch (e) {
     if (e instanceof ChainError) throw new InputError(e.message);
+    throw e;
+  }
+}
+
+/** The chain of a URDF text (core/chain/urdf.ts); bad URDF is an InputError naming where it came from. */
+function urdfChain(text: unknown, where: string): unknown {
+  if (typeof text !== 'string') throw new InputError(`${where} must be the text of a URDF file (a string)`);
+  try {
+    return convertUrdf(text).chain;
+  } catch (e) {
+    if (e instanceof UrdfError) throw new InputError(`${where}: ${e.message}`);
+    throw e;
+  }
+}
+
+/** `convert`: {"urdf": "<text>"} → {"chain": kinematics-chain/1, "notes"?: [...]}. */
+export function convertCommand(req: Json): Json {
+  if (req.urdf === undefined) throw new InputError('missing field "urdf" (the text of a URDF file)');
+  if (typeof req.urdf !== 'string') throw new InputError('field "urdf" must be the text of a URDF file (a string)');
+  try {
+    const { chain, notes } = convertUrdf(req.urdf);
+    const checked = parseChain(chain, 'the converted URDF');
+    return notes.length ? { chain: checked, notes } : { chain: checked };
+  } catch (e) {
+    if (e instanceof UrdfError) throw new InputError(`field "urdf": ${e.message}`);
+    if (e instanceof ChainError) throw new InputError(`field "urdf": the converted chain is not valid: ${e.message}`);
     throw e;
   }
 }
@@ -242,6 +275,7 @@ export const COMMANDS: Record<string, (req: Json) => Json> = {
   jacobian: jacobianCommand,
   suvat: suvatCommand,
   ik: ikCommand,
+  convert: convertCommand,
 };
 
 /** Runs a command on JSON text; returns the response and the exit code (0, or 2 for bad input). */

@@ -5,7 +5,8 @@ import { describe, expect, it } from 'vitest';
 import { Matrix, LuDecomposition } from 'ml-matrix';
 import { Skeleton } from '../../src/core/chain/skeleton';
 import { createSvdWorkspace, manipulability, svd } from '../../src/core/math/linalg';
-import { SOLVERS, makeProblem, withDefaults, type JacobianStepTrace } from '../../src/core/ik/index';
+import { SOLVERS, makeProblem, withDefaults } from '../../src/core/ik/index';
+import type { JacobianStepTrace } from '../../src/core/ik/jacobianCommon';
 import { loadChain } from '../helpers/chains';
 
 describe('one manipulability', () => {
