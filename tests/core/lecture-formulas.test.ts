@@ -549,3 +549,111 @@ describe('slides "Inverting the Jacobian"', () => {
     }
   });
 });
+
+// ───────────────────────── the lessons' contrasts: the lecture variant against a layer ─────────────────────────
+
+describe('lessons 6 and 8: what the lecture variant does, and what a layer changes (the races’ claims)', () => {
+  /** Steps `solver` n times from q (no stopping rule, as a race does); the error and pose after each step. */
+  function steps(chain: string, q: number[], target: number[], solver: import('../../src/core/ik/types').Solver, partial: Partial<Parameters<typeof withDefaults>[0]>, n: number) {
+    const sk = new Skeleton(loadChain(chain));
+    sk.setQ(q);
+    const problem = makeProblem(sk, [{ position: [target[0], target[1], 0] }]);
+    const options = withDefaults(partial);
+    const ws = solver.createWorkspace(problem, options);
+    const errors = [Math.hypot(sk.effectorFrame[12] - target[0], sk.effectorFrame[13] - target[1])];
+    const moves: number[] = [0];
+    const traces = [];
+    for (let i = 0; i < n; i++) {
+      const before = Float64Array.from(sk.q);
+      traces.push(structuredClone(solver.step(problem, ws, options))); // (the workspace owns its trace: keep a copy)
+      errors.push(Math.hypot(sk.effectorFrame[12] - target[0], sk.effectorFrame[13] - target[1]));
+      moves.push(Math.max(...Array.from(sk.q, (x, v) => Math.abs(x - before[v]))));
+    }
+    const converged = errors.findIndex((e) => e <= 1e-3);
+    return { errors, moves, traces, converged: converged < 0 ? Infinity : converged };
+  }
+
+  it('CCD near full stretch: the tip joint takes the first sweep’s biggest turn and the lecture rule needs over 100 sweeps; the look-ahead, 1', async () => {
+    const { ccdSolver: ccd } = await import('../../src/core/ik/ccd');
+    const lecture = steps('planar4', [0.3, 0.3, 0.3, 0.3], [1.0, 2.5], ccd, {}, 150);
+    const turns = lecture.traces[0].substeps!.map((x) => [x.joint, Math.abs(x.angle)]);
+    expect(turns.map(([j]) => j)).toEqual([3, 2, 1, 0]); // tip to root
+    expect(turns[0][1]).toBeGreaterThan(5 * turns[3][1]); // j4 turns over 5× as far as j1
+    expect(lecture.converged).toBeGreaterThan(100);
+    expect(lecture.converged).toBeLessThan(150);
+    expect(steps('planar4', [0.3, 0.3, 0.3, 0.3], [1.0, 2.5], ccd, { ccdLookahead: true }, 3).converged).toBe(1);
+  });
+
+  it('beyond reach the pseudo-inverse jitters, DLS settles; a small λ jitters too (or flips between mirror images), a large λ is slow', async () => {
+    const { pseudoInverseSolver } = await import('../../src/core/ik/pseudoInverse');
+    const { dlsSolver } = await import('../../src/core/ik/dls');
+    const q = [0.2, 0.2, 0.2, 0.2], t = [2.82, 1.03];
+    const closest = Math.hypot(t[0], t[1]) - 2.8; // planar4's links: 1 + 0.8 + 0.6 + 0.4
+    const pinv = steps('planar4', q, t, pseudoInverseSolver, {}, 60);
+    expect(Math.max(...pinv.errors.slice(30))).toBeGreaterThan(5 * closest); // thrown far off, late in the run
+    expect(Math.max(...pinv.moves.slice(31))).toBeGreaterThan(0.1);
+    const dls = (lambda: number) => steps('planar4', q, t, dlsSolver, { lambda }, 60);
+    const settled = (run: ReturnType<typeof dls>) => run.moves.findIndex((_, i) => run.moves.slice(i).every((m) => m <= 1e-3));
+    const d3 = dls(0.3);
+    for (const e of d3.errors.slice(5)) expect(Math.abs(e - closest)).toBeLessThan(1e-3);
+    expect(settled(d3)).toBeGreaterThan(0);
+    expect(Math.max(...dls(0.1).moves.slice(31))).toBeGreaterThan(0.1); // the default λ jitters here
+    const flip = dls(0.2); // error flat, pose flipping
+    expect(Math.max(...flip.errors.slice(40)) - Math.min(...flip.errors.slice(40))).toBeLessThan(1e-6);
+    expect(Math.min(...flip.moves.slice(40))).toBeGreaterThan(0.1);
+    const d1 = dls(1);
+    expect(settled(d1)).toBeGreaterThan(settled(d3));
+    expect(settled(d1)).toBeGreaterThan(20);
+  });
+
+  it('near a singular pose the pseudo-inverse’s error first grows; DLS with λ = 0.3 goes straight in, faster than λ = 0.02 or λ = 1', async () => {
+    const { pseudoInverseSolver } = await import('../../src/core/ik/pseudoInverse');
+    const { dlsSolver } = await import('../../src/core/ik/dls');
+    const q = [0, 0.02, 0.02, 0.02], t = [1.5, 1.0];
+    const pinv = steps('planar4', q, t, pseudoInverseSolver, {}, 30);
+    expect(Math.max(...pinv.errors)).toBeGreaterThan(1.8 * pinv.errors[0]);
+    const d3 = steps('planar4', q, t, dlsSolver, { lambda: 0.3 }, 30);
+    for (let i = 1; i < d3.converged; i++) expect(d3.errors[i]).toBeLessThan(d3.errors[i - 1]);
+    expect(d3.converged).toBeLessThan(steps('planar4', q, t, dlsSolver, { lambda: 0.02 }, 30).converged);
+    expect(d3.converged).toBeLessThan(steps('planar4', q, t, dlsSolver, { lambda: 1 }, 30).converged);
+  });
+
+  it('the transpose: Buss’s α beats every fixed α from 0.02 to 1; small ones crawl, large ones overshoot', () => {
+    const q = [0.3, 0.3, 0.3], t = [1.2, 1.5];
+    const optimal = steps('planar3', q, t, jacobianTransposeSolver, {}, 100);
+    const alphas = optimal.traces.slice(0, optimal.converged).map((x) => x.jacobian!.alpha!);
+    expect(Math.max(...alphas.slice(5)) / Math.min(...alphas.slice(5))).toBeGreaterThan(2); // it changes from step to step
+    for (let a = 0.02; a <= 1.0001; a += 0.01) {
+      expect(steps('planar3', q, t, jacobianTransposeSolver, { alphaMode: 'fixed', alpha: a }, 100).converged, `α = ${a}`).toBeGreaterThan(optimal.converged);
+    }
+    expect(steps('planar3', q, t, jacobianTransposeSolver, { alphaMode: 'fixed', alpha: 0.05 }, 100).converged).toBe(Infinity);
+    const big = steps('planar3', q, t, jacobianTransposeSolver, { alphaMode: 'fixed', alpha: 0.5 }, 100);
+    expect(big.converged).toBe(Infinity);
+    expect(big.errors.some((e, i) => i > 0 && e > big.errors[i - 1])).toBe(true); // it overshoots
+  });
+
+  it('beyond reach the lecture’s transpose and DLS stay short of the closest point; with the Newton stretch layer they reach it', async () => {
+    const { dlsSolver } = await import('../../src/core/ik/dls');
+    const q = new Array(10).fill(0.1), t = [2.5, 2.0];
+    const closest = Math.hypot(t[0], t[1]) - 3; // planar10: 3 m of links
+    for (const solver of [jacobianTransposeSolver, dlsSolver]) {
+      const lecture = steps('planar10', q, t, solver, {}, 50);
+      expect(lecture.errors[50] - closest, solver.name).toBeGreaterThan(1e-2);
+      const newton = steps('planar10', q, t, solver, { newtonStretch: true }, 50);
+      expect(newton.errors[50] - closest, solver.name).toBeLessThan(1e-3);
+      expect(newton.traces.some((x) => x.layers?.newton)).toBe(true);
+    }
+  });
+
+  it('at the straight chain’s saddle the lecture’s methods never move; the saddle escape layer turns them off it', async () => {
+    const { dlsSolver } = await import('../../src/core/ik/dls');
+    const { ccdSolver: ccd } = await import('../../src/core/ik/ccd');
+    const { fabrikSolver } = await import('../../src/core/ik/fabrik');
+    for (const solver of [dlsSolver, ccd, fabrikSolver, jacobianTransposeSolver]) {
+      const lecture = steps('planar3', [0, 0, 0], [2.5, 0], solver, {}, 30);
+      expect(Math.max(...lecture.moves), solver.name).toBe(0);
+      expect(lecture.errors[30]).toBeCloseTo(0.5, 12);
+      expect(steps('planar3', [0, 0, 0], [2.5, 0], solver, { saddleEscape: true }, 30).converged, solver.name).toBeLessThan(30);
+    }
+  });
+});

@@ -24,6 +24,7 @@ import { solve, withDefaults } from '../../src/core/ik/solve';
 import { ccdSolver } from '../../src/core/ik/ccd';
 import { dlsSolver } from '../../src/core/ik/dls';
 import { jacobianTransposeSolver } from '../../src/core/ik/jacobianTranspose';
+import { pseudoInverseSolver } from '../../src/core/ik/pseudoInverse';
 import { wrapAngle } from '../../src/core/ik/analytic';
 import { IkLoop } from '../../src/lessons/model/ikLoop';
 import type { Solver, SolverOptions } from '../../src/core/ik/types';
@@ -76,6 +77,27 @@ const EXPECTED: Record<string, () => number | string> = {
   // lesson 6
   'ccd3-iterations': () => solveFrom('planar3', [0, 0, 0], [1.2, 1.5], ccdSolver).result.iterations,
   'ccd-elbow-guess': () => (wrapAngle(solveFrom('planar2', [0, -0.5], [0.6, 1.2], ccdSolver).sk.q[1]) > 0 ? 'up' : 'down'),
+  // the lecture's first CCD sweep on planar4 (links 1, 0.8, 0.6, 0.4), by hand: tip joint first,
+  // each joint turned by the angle from r = p − oᵢ to d = t − oᵢ; which joint turned the most?
+  'ccd-tip-bias': () => {
+    const lengths = [1, 0.8, 0.6, 0.4];
+    const q = [0.3, 0.3, 0.3, 0.3], t = [1.0, 2.5];
+    const points = () => { // joint origins o₀…o₃ and the tip
+      const out = [[0, 0]];
+      let a = 0;
+      lengths.forEach((l, i) => { a += q[i]; const [x, y] = out[i]; out.push([x + l * Math.cos(a), y + l * Math.sin(a)]); });
+      return out;
+    };
+    const turns: number[] = [];
+    for (let i = 3; i >= 0; i--) {
+      const p = points();
+      const r = [p[4][0] - p[i][0], p[4][1] - p[i][1]], d = [t[0] - p[i][0], t[1] - p[i][1]];
+      turns[i] = Math.atan2(r[0] * d[1] - r[1] * d[0], r[0] * d[0] + r[1] * d[1]);
+      q[i] += turns[i];
+    }
+    const most = turns.map(Math.abs).indexOf(Math.max(...turns.map(Math.abs)));
+    return `j${most + 1}`;
+  },
   'damping-cost': () => {
     const plain = solveFrom('planar4', [0.3, 0.3, 0.3, 0.3], [0.6, 1.6], ccdSolver).result.iterations;
     const damped = solveFrom('planar4', [0.3, 0.3, 0.3, 0.3], [0.6, 1.6], ccdSolver, { damping: 0.1 }).result.iterations;
@@ -96,6 +118,35 @@ const EXPECTED: Record<string, () => number | string> = {
     return (e[0] * jjte[0] + e[1] * jjte[1]) / (jjte[0] ** 2 + jjte[1] ** 2);
   },
   'jtj-exists': () => 'c',
+  'fixed-alpha': () => {
+    const run = (alpha: number) => solveFrom('planar3', [0.3, 0.3, 0.3], [1.2, 1.5], jacobianTransposeSolver, { alphaMode: 'fixed', alpha }).result;
+    const [a, b] = [run(0.1), run(0.5)];
+    const count = (r: typeof a) => (r.status === 'converged' ? r.iterations : Infinity);
+    return count(a) < count(b) ? 'a' : 'b';
+  },
+  // the pseudo-inverse stepped 60 times at the target beyond planar4's reach: does some joint still
+  // move by more than 1 mrad per iteration in the second half?
+  'pinv-out-of-reach': () => {
+    const sk = chains.skeleton('planar4');
+    sk.setQ([0.2, 0.2, 0.2, 0.2]);
+    const problem = makeProblem(sk, [{ position: [2.82, 1.03, 0] }]);
+    const options = withDefaults({});
+    const ws = pseudoInverseSolver.createWorkspace(problem, options);
+    let moving = false;
+    for (let i = 1; i <= 60; i++) {
+      const before = Array.from(sk.q);
+      pseudoInverseSolver.step(problem, ws, options);
+      if (i > 30 && before.some((x, v) => Math.abs(sk.q[v] - x) > 1e-3)) moving = true;
+    }
+    return moving ? 'jitters' : 'settles';
+  },
+  'dls-lambda': () => {
+    const counts = [0.02, 0.3, 1].map((lambda) => {
+      const r = solveFrom('planar4', [0, 0.02, 0.02, 0.02], [1.5, 1.0], dlsSolver, { lambda }).result;
+      return r.status === 'converged' ? r.iterations : Infinity;
+    });
+    return 'abc'[counts.indexOf(Math.min(...counts))];
+  },
   'transpose-vs-dls': () => {
     const a = solveFrom('planar3', [0.3, 0.3, 0.3], [1.2, 1.5], jacobianTransposeSolver).result.iterations;
     const b = solveFrom('planar3', [0.3, 0.3, 0.3], [1.2, 1.5], dlsSolver).result.iterations;
