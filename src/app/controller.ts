@@ -13,10 +13,13 @@ import { analyticJacobian } from '../core/chain/jacobian';
 import { createSvdWorkspace, svd, type SvdWorkspace } from '../core/math/linalg';
 import { analyticSupport } from '../core/ik/analytic';
 import { maxOrientationError } from '../core/ik/goals';
-import { SOLVER_NAMES, type Obstacle, type SolverName, type SolverOptions, type StepTrace } from '../core/ik/types';
+import { SOLVER_NAMES, type Obstacle, type SolverName, type SolverOptions, type StepTrace, type Variant } from '../core/ik/types';
+import { LAYERS, LAYER_KEYS, SOLVER_INFO, VARIANTS, hasLayer, lectureStep, presetOptions, variantOf, type LayerKey } from '../core/ik/registry';
+import { withDefaults } from '../core/ik/solve';
 import { IkSession, MAX_RECORDED } from './session';
+import { checkRace, parseRaceEntry } from './race';
 import { isPreset, loadPreset, checkSize, errorMessage } from './chains';
-import type { Mode, PlaygroundState, RunStatus, Vec3 } from './types';
+import type { Mode, PageVariant, PlaygroundState, RaceEntry, RunStatus, Vec3 } from './types';
 import { checkOptions, ITERATIONS_PER_FRAME_DEFAULT } from '../ui/params';
 import type { LaneInput } from '../view/chainScene';
 import { Viewport, type CameraState, type DragPhase, type GizmoMode } from '../view/viewport';
@@ -36,12 +39,18 @@ export interface LoadConfig {
   rpy?: Vec3[] | null;
   iteration?: number;
   sub?: number;
+  /**
+   * 'lecture' or 'enhanced': the layers go back to that variant's preset (registry.ts), then
+   * `options` apply over it. Without it, the page keeps its variant.
+   */
+  variant?: Variant;
   options?: Partial<SolverOptions> & { iterationsPerFrame?: number };
   locked?: number[];
   obstacles?: boolean;
   /** the obstacle spheres themselves (moved by a student); implies `obstacles: true` */
   obstacleList?: { center: Vec3; radius: number }[];
-  race?: SolverName[] | null;
+  /** two to four entries: a solver ('ccd', runs the page's variant) or a solver and a variant ('ccd:enhanced') */
+  race?: RaceEntry[] | null;
   camera?: CameraState | null;
 }
 
@@ -55,6 +64,8 @@ export const JACOBIAN_SOLVERS: readonly SolverName[] = ['jacobian-transpose', 'p
 
 interface Lane {
   session: IkSession;
+  /** the variant this lane's race entry names ('ccd:enhanced'), or null: the page's variant */
+  variant: Variant | null;
   input: LaneInput;
   trailBuf: Float64Array;
   /** J (3 × dof) of the ellipsoid's effector at the pose shown, its SVD, and U/σ padded to 3 */
@@ -86,7 +97,12 @@ export class Controller {
   lanes: Lane[] = [];
   mode: Mode = 'step';
   solver: SolverName = 'ccd';
-  race: SolverName[] | null = null;
+  /** the race's entries ('ccd', 'ccd:enhanced'), or null */
+  race: RaceEntry[] | null = null;
+  /**
+   * The options set explicitly (by the panel, a link, a script), `variant` among them; the solvers
+   * run withDefaults(options): the variant's preset with these over it. See laneOptions.
+   */
   options: Partial<SolverOptions> = {};
   iterationsPerFrame = ITERATIONS_PER_FRAME_DEFAULT;
   targets: Float64Array = new Float64Array(3);
@@ -222,30 +238,38 @@ export class Controller {
     // solver(s)
     let solver = config.solver ?? (chainChanged && !this.main ? 'ccd' : this.solver);
     if (!SOLVER_NAMES.includes(solver)) { messages.push(`There is no solver "${String(solver).slice(0, 30)}".`); solver = 'ccd'; }
-    let race = config.race === undefined ? this.race : config.race;
+    let race: RaceEntry[] | null = config.race === undefined ? this.race : config.race;
     if (race) {
-      race = race.filter((s) => SOLVER_NAMES.includes(s)).slice(0, 4);
-      if (race.length < 2) { messages.push('A race needs two to four solvers.'); race = null; }
+      const checked = checkRace(race, this.analyticOk);
+      messages.push(...checked.messages);
+      race = checked.entries;
+      if (!race) messages.push('A race needs two to four solvers.');
     }
-    const unsupported = (s: SolverName) => s === 'analytic' && !analyticSupport(sk).ok;
-    if (unsupported(solver)) {
+    if (solver === 'analytic' && !this.analyticOk) {
       const r = analyticSupport(sk);
       messages.push(`${r.ok ? '' : capitalise(r.reason)} Using CCD instead.`);
       solver = 'ccd';
     }
-    if (race?.some(unsupported)) { race = race.filter((s) => !unsupported(s)); if (race.length < 2) race = null; messages.push('The analytic solver cannot join a race on this chain.'); }
-    this.solver = race ? race[0] : solver;
+    this.solver = race ? parseRaceEntry(race[0]).solver : solver;
     this.race = race;
     if (config.mode) this.mode = config.mode;
 
-    // options
-    if (config.options || chainChanged) {
-      const { options, messages: m } = checkOptions({ ...(config.options ?? {}) });
+    // options: the variant stays (across chains, and when a script sets other options) unless one is given
+    let explicit: Partial<SolverOptions>;
+    if (config.options) {
+      const { options, messages: m } = checkOptions({ ...config.options });
       messages.push(...m);
       const { iterationsPerFrame, ...rest } = options;
-      this.options = config.options ? rest : chainChanged ? {} : this.options;
       if (iterationsPerFrame !== undefined) this.iterationsPerFrame = iterationsPerFrame;
+      explicit = rest.variant === undefined && this.options.variant ? { variant: this.options.variant, ...rest } : rest;
+    } else explicit = chainChanged ? (this.options.variant ? { variant: this.options.variant } : {}) : this.options;
+    if (config.variant !== undefined) {
+      // a variant given: its preset of the layers, then the options given with it
+      const ok = (VARIANTS as readonly unknown[]).includes(config.variant);
+      if (!ok) messages.push(`The variant must be 'lecture' or 'enhanced'; got ${describeValue(config.variant)}. Using the lecture variant.`);
+      explicit = { ...(config.options ? explicit : withoutLayers(explicit)), variant: ok ? config.variant : 'lecture' };
     }
+    this.options = tidyOptions(explicit);
 
     // poses
     const defaults = defaultPoses(sk);
@@ -355,11 +379,10 @@ export class Controller {
 
   private buildLanes(): void {
     const description = this.description!;
-    const solvers = this.race && this.mode !== 'fk' ? this.race : [this.solver];
+    const entries = this.race && this.mode !== 'fk' ? this.race.map(parseRaceEntry) : [{ solver: this.solver, variant: null }];
     const q0 = this.homeQ;
-    this.lanes = solvers.map((name) => {
-      const session = new IkSession(description, name, this.options, this.targets, this.rotations, this.obstacles, this.locked, q0);
-      if (session.solverError) this.message(`${labelOf(name)}: ${session.solverError}`);
+    this.lanes = entries.map(({ solver: name, variant }) => {
+      const session = new IkSession(description, name, this.laneOptions(name, variant), this.targets, this.rotations, this.obstacles, this.locked, q0);
       const sk = session.skeleton;
       const input: LaneInput = {
         skeleton: sk, targets: this.targets, rotations: this.rotations, showTargets: this.mode !== 'fk',
@@ -368,7 +391,7 @@ export class Controller {
       };
       const J3 = new Float64Array(3 * sk.dof), e3 = new Float64Array(3), U = new Float64Array(9), sigma = new Float64Array(3);
       return {
-        session, input,
+        session, variant, input,
         trailBuf: new Float64Array(3 * 1024),
         J3, svd: createSvdWorkspace(3, Math.max(1, sk.dof)), U, sigma,
         effectorList: Int32Array.of(0),
@@ -378,6 +401,7 @@ export class Controller {
         labelAngle: NaN, labelDamped: false, labelLimited: false,
       };
     });
+    this.lanes.forEach((_, i) => this.reportSolverError(i));
     // display scales, from the home pose
     const ref = this.lanes[0].session.skeleton;
     const lane = this.lanes[0];
@@ -446,7 +470,7 @@ export class Controller {
     let ok = true;
     for (const l of this.lanes) {
       const r = l.session.step();
-      if (!r.ok) { ok = false; if (r.message) this.message(this.race ? `${labelOf(l.session.solverName)}: ${r.message}` : r.message); }
+      if (!r.ok) { ok = false; if (r.message) this.message(this.race ? `${this.laneLabel(this.lanes.indexOf(l))}: ${r.message}` : r.message); }
     }
     this.changed();
     return ok;
@@ -531,19 +555,19 @@ export class Controller {
     this.pause();
     this.solver = name;
     if (this.race) { this.race = null; this.homeQ = Float64Array.from(this.main!.skeleton.q); this.buildLanes(); }
-    else this.main?.setSolver(name);
-    if (this.main?.solverError) this.message(this.main.solverError);
+    else if (this.main) { this.main.setSolver(name, this.laneOptions(name, null)); this.reportSolverError(0); }
     this.changed();
   }
 
-  /** Starts (2–4 solvers) or ends (null) a race. Every lane starts from the pose shown. */
-  setRace(race: SolverName[] | null): void {
+  /** Starts (2–4 entries: 'ccd', 'ccd:enhanced', …) or ends (null) a race. Every lane starts from the pose shown. */
+  setRace(race: RaceEntry[] | null): void {
     this.pause();
     if (race) {
-      race = [...new Set(race)].filter((s) => SOLVER_NAMES.includes(s)).slice(0, 4);
-      if (this.reference && !analyticSupport(this.reference).ok) race = race.filter((s) => s !== 'analytic');
-      if (race.length < 2) { this.message('Choose two to four solvers for a race.', 'info'); return; }
-      this.solver = race[0];
+      const checked = checkRace(race, this.analyticOk);
+      for (const m of checked.messages) this.message(m, 'info');
+      if (!checked.entries) { this.message('Choose two to four solvers for a race.', 'info'); return; }
+      race = checked.entries;
+      this.solver = parseRaceEntry(race[0]).solver;
       if (this.mode === 'fk') this.mode = 'step';
     }
     this.race = race;
@@ -560,11 +584,94 @@ export class Controller {
     if (messages.length) { this.changed(false); return false; }
     const { iterationsPerFrame, ...rest } = options;
     if (iterationsPerFrame !== undefined) this.iterationsPerFrame = iterationsPerFrame;
-    this.options = { ...this.options, ...rest };
-    this.pause();
-    for (const l of this.lanes) l.session.setOptions(this.options);
-    this.changed();
+    this.options = tidyOptions({ ...this.options, ...rest });
+    this.refreshOptions();
     return true;
+  }
+
+  /** The Variant box: every layer back to the preset of `variant` (the other options stay). */
+  setVariant(variant: Variant): void {
+    if (!(VARIANTS as readonly unknown[]).includes(variant)) { this.message(`The variant must be 'lecture' or 'enhanced'; got ${describeValue(variant)}.`); this.changed(false); return; }
+    this.options = { ...withoutLayers(this.options), variant };
+    this.refreshOptions();
+  }
+
+  /**
+   * A layer's checkbox: on sets the layer's `on` value (registry LAYERS; a numeric layer's field then
+   * edits it), off its `off` value, and switches off the layers that need it.
+   */
+  setLayer(key: LayerKey, on: boolean): void {
+    const spec = LAYERS[key];
+    if (!spec) { this.message(`There is no layer called ${describeValue(key)}.`); return; }
+    const patch: Record<string, unknown> = { [key]: on ? spec.on : spec.off };
+    if (!on) for (const k of LAYER_KEYS) if (LAYERS[k].requires === key) patch[k] = LAYERS[k].off;
+    this.setOptions(patch);
+  }
+
+  /** Every lane's session takes the options again (a new run from the pose shown). */
+  private refreshOptions(): void {
+    this.pause();
+    this.lanes.forEach((l, i) => { l.session.setOptions(this.laneOptions(l.session.solverName, l.variant)); this.reportSolverError(i); });
+    this.changed();
+  }
+
+  /** The options of a lane's entry: the page's, or (an entry naming a variant) that variant's preset with the page's other options. */
+  private baseOptions(variant: Variant | null): Partial<SolverOptions> {
+    return variant ? { ...withoutLayers(this.options), variant } : this.options;
+  }
+
+  /**
+   * What a lane's solver runs with: its entry's options, and, when the scene has obstacles, the
+   * obstacle-avoidance layer on (in either variant) for the solvers that have it (CCD, DLS).
+   */
+  laneOptions(solver: SolverName, variant: Variant | null): Partial<SolverOptions> {
+    const base = this.baseOptions(variant);
+    return this.avoidsObstacles(solver) ? { ...base, obstacleAvoidance: true } : base;
+  }
+
+  /** Whether the page switched obstacle avoidance on for this solver (obstacles in the scene, and the solver has the layer). */
+  avoidsObstacles(solver: SolverName = this.solver): boolean {
+    return this.obstacles.length > 0 && hasLayer(solver, 'obstacleAvoidance');
+  }
+
+  /** The variant of the solver shown, as the page names it: 'lecture', 'enhanced', or 'custom' when a layer differs from the preset (registry variantOf). */
+  get variant(): PageVariant { return variantOf(this.solver, withDefaults(this.options)); }
+
+  /** The variant lane i runs (its entry's, else the page's), without the obstacle avoidance the page adds. */
+  laneVariant(i = 0): PageVariant {
+    const l = this.lanes[i];
+    if (!l) return this.variant;
+    return variantOf(l.session.solverName, withDefaults(this.baseOptions(l.variant)));
+  }
+
+  /** The options the panel shows: the page's, complete (the obstacle avoidance the page adds is not among them). */
+  effectiveOptions(): SolverOptions { return withDefaults(this.options); }
+
+  /** A lane's name: the solver's short name, with its variant when another lane runs the same solver ("CCD (enhanced)"). */
+  laneLabel(i: number): string {
+    const l = this.lanes[i];
+    if (!l) return '';
+    const name = SOLVER_INFO[l.session.solverName].short;
+    const twin = this.lanes.some((o, j) => j !== i && o.session.solverName === l.session.solverName);
+    return twin ? `${name} (${this.laneVariant(i)})` : name;
+  }
+
+  /**
+   * The message of a lane whose solver cannot work on this chain (the session's solverError, e.g.
+   * lecture FABRIK on a prismatic joint), with the way out; null when it works.
+   */
+  solverProblem(i = 0): string | null {
+    const s = this.lanes[i]?.session;
+    const error = s?.solverError;
+    if (!s || !error) return null;
+    // the lecture variant refuses some chains (FABRIK: joints other than hinges, pose goals) that the enhanced one solves
+    const fix = lectureStep(s.solverName, s.options) && s.worksEnhanced() ? ' Choose Enhanced in the Variant box (Solver panel) to solve this chain with it.' : '';
+    return `${this.race ? this.laneLabel(i) : SOLVER_INFO[s.solverName].label}: ${capitalise(error)}${fix}`;
+  }
+
+  private reportSolverError(i: number): void {
+    const m = this.solverProblem(i);
+    if (m) this.message(m);
   }
 
   /** Moves target k (world, metres). Invalid coordinates get a message and the target stays. */
@@ -603,7 +710,7 @@ export class Controller {
       this.rotations = null;
       if (this.gizmo === 'rotate') { this.gizmo = 'translate'; if (this.viewport) this.viewport.gizmoMode = 'translate'; }
     }
-    for (const l of this.lanes) { l.session.setGoals(this.targets, this.rotations); l.input.rotations = this.rotations; if (l.session.solverError) this.message(l.session.solverError); }
+    this.lanes.forEach((l, i) => { l.session.setGoals(this.targets, this.rotations); l.input.rotations = this.rotations; this.reportSolverError(i); });
     this.changed();
   }
 
@@ -685,7 +792,8 @@ export class Controller {
     const sk = this.main?.skeleton;
     this.obstacles = on && sk ? defaultObstacles(sk, this.homeQ, this.targets) : [];
     this.pause();
-    for (const l of this.lanes) l.session.setObstacles(this.obstacles);
+    // the obstacle-avoidance layer follows the obstacles (laneOptions)
+    for (const l of this.lanes) { l.session.problem.obstacles = this.obstacles; l.session.setOptions(this.laneOptions(l.session.solverName, l.variant)); }
     this.viewport?.lanes.forEach((s) => s.setObstacles(this.obstacles));
     if (this.viewport) this.viewport.obstacles = this.obstacles;
     this.changed();
@@ -789,6 +897,7 @@ export class Controller {
     return {
       chain: this.chainId,
       solver: this.solver,
+      variant: this.variant,
       mode: this.mode,
       iteration: this.iteration(),
       subStep: this.mode === 'step' ? s?.sub ?? 0 : 0,
@@ -801,18 +910,39 @@ export class Controller {
       targets: t,
       rpy: this.rotations ? rpyList(this.rpy) : null,
       obstacles: this.obstacles.map((o) => ({ center: [o.center[0], o.center[1], o.center[2]] as Vec3, radius: o.radius })),
-      race: this.race ? this.lanes.map((l, i) => ({ solver: l.session.solverName, iteration: this.iteration(i), error: this.error(i), status: this.status(i) })) : [],
+      race: this.race ? this.lanes.map((l, i) => ({ solver: l.session.solverName, variant: this.laneVariant(i), iteration: this.iteration(i), error: this.error(i), status: this.status(i) })) : [],
     };
   }
 
+  /**
+   * The options a link carries, and its variant: the explicit options over the preset ('lecture',
+   * 'enhanced'); for 'custom', every layer that differs from the lecture variant (which a link
+   * without a preset starts from), so that the link rebuilds exactly these options.
+   */
+  linkOptions(): { variant: PageVariant; options: Record<string, number | string | boolean> } {
+    const variant = this.variant;
+    const out: Record<string, unknown> = variant === 'custom' ? withoutLayers(this.options) : { ...this.options };
+    delete out.variant;
+    if (variant === 'custom') {
+      const now = withDefaults(this.options) as unknown as Record<string, unknown>;
+      const lecture = presetOptions('lecture') as unknown as Record<string, unknown>;
+      for (const k of LAYER_KEYS) if (now[k] !== lecture[k]) out[k] = now[k];
+    }
+    if (this.iterationsPerFrame !== ITERATIONS_PER_FRAME_DEFAULT) out.iterationsPerFrame = this.iterationsPerFrame;
+    const options: Record<string, number | string | boolean> = {};
+    for (const [k, v] of Object.entries(out)) if (typeof v === 'number' || typeof v === 'string' || typeof v === 'boolean') options[k] = v;
+    return { variant, options };
+  }
+
   /** What a link needs to rebuild the picture. */
-  linkState(): LoadConfig & { chainId: string } {
+  linkState(): Omit<LoadConfig, 'variant'> & { chainId: string; variant: PageVariant } {
     const s = this.main;
     const t: Vec3[] = [];
     for (let k = 0; k < this.goalCount; k++) t.push([this.targets[3 * k], this.targets[3 * k + 1], this.targets[3 * k + 2]]);
     const locked: number[] = [];
     this.locked.forEach((x, v) => { if (x) locked.push(v); });
     const q = this.mode === 'step' && s ? Array.from(s.q0) : s ? Array.from(s.skeleton.q) : [];
+    const link = this.linkOptions();
     return {
       chainId: this.chainId,
       chain: this.chainId,
@@ -825,7 +955,8 @@ export class Controller {
       rpy: this.rotations ? rpyList(this.rpy) : null,
       iteration: this.mode === 'step' ? s?.cursor ?? 0 : 0,
       sub: this.mode === 'step' ? s?.sub ?? 0 : 0,
-      options: { ...this.options, ...(this.iterationsPerFrame !== ITERATIONS_PER_FRAME_DEFAULT ? { iterationsPerFrame: this.iterationsPerFrame } : {}) },
+      variant: link.variant,
+      options: link.options as LoadConfig['options'],
       locked,
       obstacles: this.obstaclesOn,
       obstacleList: this.obstacles.map((o) => ({ center: [o.center[0], o.center[1], o.center[2]] as Vec3, radius: o.radius })),
@@ -1040,8 +1171,30 @@ function ccdLabel(s: { angle: number; desired: number; clampedByDamping: boolean
 
 function capitalise(s: string): string { return s ? s[0].toUpperCase() + s.slice(1) + (/[.!?]$/.test(s) ? '' : '.') : s; }
 
+/** A solver's short name (registry SOLVER_INFO.short), for tight places: lane captions, the plot's legend, the readout. */
 export function labelOf(s: SolverName): string {
-  return ({ analytic: 'Analytic', ccd: 'CCD', 'jacobian-transpose': 'Jacobian transpose', 'pseudo-inverse': 'Pseudo-inverse', dls: 'DLS', sdls: 'SDLS', fabrik: 'FABRIK' } as const)[s];
+  return SOLVER_INFO[s]?.short ?? String(s);
+}
+
+/** The options without the layers (the Variant box and a variant given to load() put the preset's back). */
+function withoutLayers(options: Partial<SolverOptions>): Partial<SolverOptions> {
+  const out = { ...options } as Record<string, unknown>;
+  for (const k of LAYER_KEYS) delete out[k];
+  return out as Partial<SolverOptions>;
+}
+
+/** Layers set to their preset's value are not kept as explicit options (so links stay short and the Variant box reads the preset's name). */
+function tidyOptions(options: Partial<SolverOptions>): Partial<SolverOptions> {
+  const preset = presetOptions(options.variant === 'enhanced' ? 'enhanced' : 'lecture') as unknown as Record<string, unknown>;
+  const out = { ...options } as Record<string, unknown>;
+  for (const k of LAYER_KEYS) if (k in out && out[k] === preset[k]) delete out[k];
+  return out as Partial<SolverOptions>;
+}
+
+function describeValue(v: unknown): string {
+  if (typeof v === 'string') return JSON.stringify(v.slice(0, 40));
+  if (typeof v === 'number' || typeof v === 'boolean' || v === null || v === undefined) return String(v);
+  return Array.isArray(v) ? 'a list' : typeof v;
 }
 
 function formatNum(x: number): string { return Number(x.toPrecision(3)).toString(); }

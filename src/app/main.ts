@@ -3,12 +3,13 @@
  * URL, wires the keyboard shortcuts and presenter mode, and offers `window.playground` for scripts
  * and tests (see ./README-scripting.md).
  */
-import { Controller, type LoadConfig, labelOf } from './controller';
+import { Controller, type LoadConfig } from './controller';
 import { DirectSurface } from '../view/surface';
 import type { GizmoMode } from '../view/viewport';
 import { PRESETS, isPreset, parseUserChain, errorMessage } from './chains';
 import type { Mode, PlaygroundState, Vec3 } from './types';
 import { SOLVER_NAMES, type SolverName } from '../core/ik/types';
+import { SOLVER_LABELS } from '../core/ik/registry';
 import type { ChainDescription } from '../core/chain/types';
 import { h, icon, iconButton, setButtonLabel, setText } from '../ui/dom';
 import { SceneBox } from '../ui/sceneBox';
@@ -77,7 +78,7 @@ async function start(): Promise<void> {
 
   // ── header ──
   const chainSelect = h('select', { id: 'chain-select', class: 'kp-select' });
-  const solverSelect = h('select', { id: 'solver-select', class: 'kp-select' }, ...SOLVER_NAMES.map((s) => h('option', { value: s, text: labelOf(s) })));
+  const solverSelect = h('select', { id: 'solver-select', class: 'kp-select' }, ...SOLVER_NAMES.map((s) => h('option', { value: s, text: SOLVER_LABELS[s] })));
   const modeInputs = new Map<Mode, HTMLInputElement>();
   const modeGroup = h('div', { class: 'kp-segmented', role: 'radiogroup', 'aria-label': 'Mode' },
     ...(['fk', 'ik', 'step'] as Mode[]).map((m) => {
@@ -171,7 +172,7 @@ async function start(): Promise<void> {
     if (chainSelect.value !== c.chainId) chainSelect.value = c.chainId;
     const analyticOk = c.analyticOk;
     const a = solverSelect.querySelector<HTMLOptionElement>('option[value="analytic"]');
-    if (a) { a.disabled = !analyticOk; a.textContent = analyticOk ? labelOf('analytic') : `${labelOf('analytic')} (two-link chains)`; }
+    if (a) { a.disabled = !analyticOk; a.textContent = analyticOk ? SOLVER_LABELS.analytic : `${SOLVER_LABELS.analytic}, two-link chains only`; }
     solverSelect.value = c.solver;
     solverSelect.disabled = c.race !== null;
     modeInputs.get(c.mode)!.checked = true;
@@ -204,10 +205,10 @@ async function start(): Promise<void> {
   };
   const linkState = (): LinkState => {
     const s = c.linkState();
-    const options: Record<string, number | string> = {};
-    for (const [k, v] of Object.entries(s.options ?? {})) if (typeof v === 'number' || typeof v === 'string') options[k] = v;
+    const options: Record<string, number | string | boolean> = {};
+    for (const [k, v] of Object.entries(s.options ?? {})) if (typeof v === 'number' || typeof v === 'string' || typeof v === 'boolean') options[k] = v;
     return {
-      chain: s.chainId, chainData: s.chainData, solver: s.solver, race: s.race ?? undefined, mode: s.mode, q: s.q, targets: s.targets,
+      chain: s.chainId, chainData: s.chainData, solver: s.solver, variant: s.variant, race: s.race ?? undefined, mode: s.mode, q: s.q, targets: s.targets,
       rpy: s.rpy ?? undefined, iteration: s.iteration, sub: s.sub, options, locked: s.locked, obstacles: s.obstacles, obstacleList: s.obstacleList,
       camera: s.camera ?? undefined, theme: c.theme,
     };
@@ -313,7 +314,9 @@ async function start(): Promise<void> {
   if (linkOk) {
     Object.assign(config, {
       solver: state.solver, mode: state.mode, q: state.q, targets: state.targets, rpy: state.rpy, iteration: state.iteration, sub: state.sub,
-      options: state.options, locked: state.locked, obstacles: state.obstacles, obstacleList: state.obstacles ? state.obstacleList : undefined, race: state.race, camera: state.camera,
+      // variant=custom: its layers are among the options, over the lecture variant
+      variant: state.variant === 'custom' ? 'lecture' : state.variant,
+      options: state.options as LoadConfig['options'], locked: state.locked, obstacles: state.obstacles, obstacleList: state.obstacles ? state.obstacleList : undefined, race: state.race, camera: state.camera,
     } satisfies LoadConfig);
   } else if (state.solver) config.solver = state.solver;
   if (!config.mode) config.mode = 'step';

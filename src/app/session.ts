@@ -16,6 +16,7 @@ import { SOLVERS } from '../core/ik/index';
 import { IkHistory, cloneTrace } from '../core/ik/history';
 import { makeProblem, maxOrientationError, maxPositionError } from '../core/ik/goals';
 import { anyGoalOutOfReach, isConverged, withDefaults } from '../core/ik/solve';
+import { ENHANCED_PRESET } from '../core/ik/registry';
 import { ccdPartialSweep, ccdUpdateCount, type CcdWorkspace } from '../core/ik/ccd';
 import type { IkProblem, Obstacle, Solver, SolverName, SolverOptions, StepTrace } from '../core/ik/types';
 import type { RunStatus } from './types';
@@ -105,9 +106,21 @@ export class IkSession {
     }
   }
 
-  setSolver(name: SolverName): void {
+  /** Whether the solver's enhanced variant can work on this problem (when this one cannot: lecture FABRIK on a slide). */
+  worksEnhanced(): boolean {
+    try {
+      this.solver.createWorkspace(this.problem, withDefaults({ ...this.options, variant: 'enhanced', ...ENHANCED_PRESET }));
+      return true;
+    } catch {
+      return false;
+    }
+  }
+
+  /** Another solver (with its own options, when given), a new run from the pose shown. */
+  setSolver(name: SolverName, options?: Partial<SolverOptions>): void {
     this.solverName = name;
     this.solver = SOLVERS[name];
+    if (options) this.options = withDefaults(options);
     this.rebuildWorkspace();
     this.restart();
   }

@@ -2,9 +2,18 @@
  * The public shapes shared by the playground page, the embeddable chain widget (./widget.ts) and the
  * scripting interface `window.playground` (./README-scripting.md). Plain data only.
  */
-import type { SolverName, SolverOptions } from '../core/ik/types';
+import type { SolverName, SolverOptions, Variant } from '../core/ik/types';
 
-export type { SolverName, SolverOptions };
+export type { SolverName, SolverOptions, Variant };
+
+/**
+ * What the page calls the options' variant (core/ik/registry.ts variantOf): a preset's name, or
+ * 'custom' when a layer differs from the preset.
+ */
+export type PageVariant = Variant | 'custom';
+
+/** A race entry: a solver, which runs the page's variant, or a solver and a variant ('ccd:enhanced'). */
+export type RaceEntry = SolverName | `${SolverName}:${Variant}`;
 
 /** FK: joint sliders; IK: live IK (drag and the chain follows); step: step-through. */
 export type Mode = 'fk' | 'ik' | 'step';
@@ -31,12 +40,14 @@ export interface ChainWidgetConfig {
   target?: Vec3;
   /** the start pose, one number per joint variable (radians / metres); default: a gentle bend */
   q?: number[];
-  /** solver options over DEFAULT_OPTIONS (src/core/ik/types.ts); invalid values are reported, not used */
+  /** 'lecture' (the default) or 'enhanced': the preset of the layers (src/core/ik/registry.ts); `options` apply over it */
+  variant?: Variant;
+  /** solver options over the variant's preset (src/core/ik/registry.ts); invalid values are reported, not used */
   options?: Partial<SolverOptions>;
   /** panels below the scene; default ['controls'] (the Step / Sub-step / Step back / Play / Reset bar) */
   panels?: PanelName[];
-  /** two to four solvers racing side by side on the same chain and target (overrides `solver`) */
-  race?: SolverName[];
+  /** two to four solvers racing side by side on the same chain and target (overrides `solver`); an entry may name a variant ('ccd:enhanced') */
+  race?: RaceEntry[];
   /** show the chain's obstacle spheres (and hand them to the solvers) */
   obstacles?: boolean;
   /** scene height in CSS pixels; default 320 */
@@ -49,6 +60,8 @@ export interface PlaygroundState {
   chain: string;
   /** solver by its CLI name ('ccd', 'dls', …) */
   solver: SolverName;
+  /** 'lecture' (every layer off), 'enhanced' (the enhanced preset) or 'custom' (a layer differs from the preset) */
+  variant: PageVariant;
   mode: Mode;
   /** iterations from the start pose to the pose shown */
   iteration: number;
@@ -71,8 +84,8 @@ export interface PlaygroundState {
   rpy: Vec3[] | null;
   /** the obstacle spheres the solvers avoid (empty when obstacles are off): centre (m), radius (m) */
   obstacles: { center: Vec3; radius: number }[];
-  /** the racing solvers, when racing */
-  race: { solver: SolverName; iteration: number; error: number; status: RunStatus }[];
+  /** the racing solvers, when racing, each with the variant its lane runs */
+  race: { solver: SolverName; variant: PageVariant; iteration: number; error: number; status: RunStatus }[];
 }
 
 export type RunStatus = 'ready' | 'iterating' | 'converged' | 'stalled' | 'max-iterations' | 'unreachable' | 'fk';

@@ -93,7 +93,7 @@ export function mountChainWidget(el: HTMLElement, config: ChainWidgetConfig): Ch
   io?.observe(root);
 
   const ready = c.load({
-    chain: cfg.chain, solver: cfg.solver, mode, target: cfg.target, q: cfg.q, options: cfg.options,
+    chain: cfg.chain, solver: cfg.solver, mode, target: cfg.target, q: cfg.q, variant: cfg.variant, options: cfg.options,
     race: cfg.race ?? null, obstacles: cfg.obstacles ?? false,
   });
   c.onChange(() => { link.href = playgroundLink(liveConfig(c, cfg), playgroundBase(), c.mode === 'step' ? c.state().iteration : 0); });
@@ -126,11 +126,13 @@ function playgroundBase(): string {
  */
 export function playgroundLink(config: ChainWidgetConfig, base = './', iteration = 0): string {
   const b = base === '' || base.endsWith('/') ? base : `${base}/`;
-  const options: Record<string, number | string> = {};
-  for (const [k, v] of Object.entries(config.options ?? {})) if (typeof v === 'number' || typeof v === 'string') options[k] = v;
+  const options: Record<string, number | string | boolean> = {};
+  for (const [k, v] of Object.entries(config.options ?? {})) if (k !== 'variant' && (typeof v === 'number' || typeof v === 'string' || typeof v === 'boolean')) options[k] = v;
+  const variant = config.variant ?? config.options?.variant;
   const query = encodeStateSync({
     chain: config.chain,
     solver: config.solver,
+    variant: variant === 'lecture' || variant === 'enhanced' ? variant : undefined,
     race: config.race,
     mode: config.mode,
     q: config.q,

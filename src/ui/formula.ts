@@ -2,8 +2,12 @@
  * The current update formula with its numbers substituted, from the trace the solver returned (never
  * recomputed here): FK's p = f(θ) (for planar chains the lecture's P₁, P₂ lines), CCD's turn of one
  * joint, Δθ = αJᵀe, Δθ = J†e, Δθ = Jᵀ(JJᵀ + λ²I)⁻¹e, SDLS, FABRIK's passes, the analytic two-link.
+ * The lecture's update of the method is always shown; when a layer (an improvement beyond it, core
+ * registry.ts LAYERS) changed the step, one line per layer says what it did, with its numbers, in
+ * the core's words (describeLayers). The lecture variant has no such line.
  */
 import type { Controller } from '../app/controller';
+import { describeLayers } from '../core/ik/describeLayers';
 import type { CcdSubstep, StepTrace } from '../core/ik/types';
 import type { AnalyticStepTrace } from '../core/ik/analytic';
 import { h } from './dom';
@@ -31,7 +35,7 @@ export class FormulaPanel {
     const c = this.c, s = c.main, sk = c.skeleton;
     if (!s || !sk) return;
     const trace = c.trace();
-    const key = `${c.mode}|${c.solver}|${c.iteration()}|${s.sub}|${c.mode === 'fk' || c.mode === 'ik' ? Array.from(sk.q.subarray(0, 8)).join(',') + sk.effectorFrame[12] : ''}`;
+    const key = `${c.mode}|${c.solver}|${c.iteration()}|${s.sub}|${trace?.errorAfter}|${c.mode === 'fk' || c.mode === 'ik' ? Array.from(sk.q.subarray(0, 8)).join(',') + sk.effectorFrame[12] : ''}`;
     if (key === this.lastKey) return;
     this.lastKey = key;
     const parts: Node[] = [];
@@ -60,19 +64,27 @@ export class FormulaPanel {
     const it = c.iteration();
     const head = title(c.mode === 'step' && c.main!.sub > 0 ? `Iteration ${it + 1}, joint update ${c.main!.sub}` : `Iteration ${it}`);
     const errs = note('error ', n(num(t.errorBefore, 3)), ' m → ', n(num(t.errorAfter, 3)), ' m');
+    const partial = c.mode === 'step' && c.main!.sub > 0;
+    // what the layers did (none in the lecture variant); a partial CCD sweep shows the joint updates only
+    const layers = partial ? [] : this.layerLines(t);
     // CCD and FABRIK: the iteration alone made no progress (a saddle, such as the straight chain with
-    // its target on its own line), so it ended with a turn where ½|e|² curves down (core/ik/jacobianCommon.ts leaveSaddle)
-    if (t.saddle && (t.substeps || t.fabrik) && !(c.mode === 'step' && c.main!.sub > 0)) {
-      return [head, note(h('span', { class: 'kp-clamp' }, 'saddle'), ': no joint could bring the effector closer on its own (it and the target lie on one line through every joint), so the chain turned where ½|e|² curves down'), errs];
-    }
-    if (t.substeps && t.substeps.length) return [head, ...this.ccd(t.substeps[t.substeps.length - 1]), errs];
+    // its target on its own line), so it ended with a turn where ½|e|² curves down (the saddle-escape layer)
+    const saddle = t.saddle && (t.substeps || t.fabrik) && !partial
+      ? [note(h('span', { class: 'kp-clamp' }, 'saddle'), ': no joint could bring the effector closer on its own (it and the target lie on one line through every joint), so the chain turned where ½|e|² curves down')]
+      : [];
+    if (t.substeps && t.substeps.length) return [head, ...this.ccd(t.substeps[t.substeps.length - 1]), ...layers, ...saddle, errs];
     const a = (t as AnalyticStepTrace).analytic;
     if (a) return [head, ...this.analytic(a), errs];
-    if (t.jacobian) return [head, ...this.jacobian(t), errs];
+    if (t.jacobian) return [head, ...this.jacobian(t, layers), errs];
     if (t.fabrik) return [head, eq('forward pass: ', v('p', 'n'), ' ← ', v('t'), ', then each ', v('p', 'i'), ' ← ', v('p', 'i+1'), ' + ', v('d', 'i'), ' (', v('p', 'i'), ' − ', v('p', 'i+1'), ')/|…|'),
       eq('backward pass: ', v('p', 0), ' ← root, then each ', v('p', 'i+1'), ' ← ', v('p', 'i'), ' + ', v('d', 'i'), ' (', v('p', 'i+1'), ' − ', v('p', 'i'), ')/|…|'),
-      note('Dashed: the joints after the forward pass.'), errs];
-    return [head, errs];
+      note('Dashed: the joints after the forward pass.'), ...layers, ...saddle, errs];
+    return [head, ...layers, errs];
+  }
+
+  /** One line per layer that acted in this iteration: its label and what it did, with its numbers (the core's describeLayers). */
+  private layerLines(t: StepTrace): Node[] {
+    return describeLayers(t).map((x) => h('p', { class: 'kp-note kp-layer-note', 'data-layer': x.layer }, h('span', { class: 'kp-clamp' }, x.label), ': ', x.text));
   }
 
   private ccd(s: CcdSubstep): Node[] {
@@ -97,24 +109,17 @@ export class FormulaPanel {
     return out;
   }
 
-  private jacobian(t: StepTrace): Node[] {
+  /** The method's own update (the lecture's), then what the layers did (`layers`), then e and the step taken. */
+  private jacobian(t: StepTrace, layers: Node[]): Node[] {
     const j = t.jacobian!, c = this.c;
     // Δθ in degrees (vec formats the first six only: no copy of a long chain's Δθ)
     const e = n(vec(j.e, 3, 6)), dq = n(vec(j.dq, 1, 6, 180 / Math.PI));
     const out: Node[] = [];
-    // a target out of reach: every Jacobian method takes a Newton step there (core/ik/newtonStretch.ts)
-    if (t.saddle) {
-      // a saddle (e.g. the straight start): no method moves along Jᵀe = 0 (core/ik/jacobianCommon.ts escapeSaddle)
-      out.push(note(h('span', { class: 'kp-clamp' }, 'saddle'), ': the method\'s own step made no progress (Jᵀe ≈ 0), so the chain turns where ½|e|² curves down'));
-      out.push(eq(v('Δθ'), ' = ±Δθ', h('sub', {}, 'max'), ' ', v('d'), ',  ', v('d'), h('sup', {}, 'T'), v('H'), v('d'), ' < 0'));
-    } else if (j.newton) {
-      out.push(note(h('span', { class: 'kp-clamp' }, 'out of reach'), ': a Newton step on ½|e|², not the method\'s own (which stalls when e cannot vanish)'));
-      out.push(eq('(', v('H'), ' + ', v('μ'), v('I'), ')', v('Δθ'), ' = ', v('J', undefined, 'T'), v('e'), ',  ', v('H'), ' = ', v('J', undefined, 'T'), v('J'), ' − Σ e·∂²p/∂θ²'));
-      out.push(eq(v('μ'), ' = ', n(num(j.mu ?? NaN, 3))));
-    } else switch (t.solver) {
+    const value = (x: number | undefined) => (x === undefined || !Number.isFinite(x) ? [] : [' = ', n(num(x, 3))]);
+    switch (t.solver) {
       case 'jacobian-transpose':
         out.push(eq(v('Δθ'), ' = ', v('α'), ' ', v('J', undefined, 'T'), ' ', v('e')));
-        out.push(eq(v('α'), c.main!.options.alphaMode === 'optimal' ? ' = ⟨e, JJᵀe⟩ / ⟨JJᵀe, JJᵀe⟩ = ' : ' (fixed) = ', n(num(j.alpha ?? NaN, 3))));
+        out.push(eq(v('α'), c.main!.options.alphaMode === 'optimal' ? ' = ⟨e, JJᵀe⟩ / ⟨JJᵀe, JJᵀe⟩' : ' (fixed)', ...value(j.alpha)));
         break;
       case 'pseudo-inverse':
         out.push(eq(v('Δθ'), ' = ', v('J', undefined, '†'), ' ', v('e'), ',  ', v('J', undefined, '†'), ' = ', v('V'), 'Σ', h('sup', {}, '+'), v('U', undefined, 'T')));
@@ -122,13 +127,24 @@ export class FormulaPanel {
         break;
       case 'dls':
         out.push(eq(v('Δθ'), ' = ', v('J', undefined, 'T'), '(', v('J'), v('J', undefined, 'T'), ' + ', v('λ', undefined, '2'), v('I'), ')', h('sup', {}, '−1'), ' ', v('e')));
-        out.push(eq(v('λ'), ' = ', n(num(j.lambda ?? c.main!.options.lambda, 3))));
+        out.push(eq(v('λ'), ' = ', n(`${num(j.lambda ?? c.main!.options.lambda, 3)} m`)));
         break;
       case 'sdls':
         out.push(eq(v('Δθ'), ' = Σ', h('sub', {}, 'i'), ' clamp(', v('σ', 'i'), h('sup', {}, '−1'), v('u', 'i'), h('sup', {}, 'T'), v('e'), ' ', v('v', 'i'), ', ', v('γ', 'i'), ')'));
         out.push(eq(v('γ', 'max'), ' = ', n(deg(c.main!.options.gammaMax))));
         if (j.singularValues) out.push(eq('σ = ', n(vec(j.singularValues, 3))));
         break;
+    }
+    out.push(...layers);
+    if (t.saddle) {
+      // a saddle (e.g. the straight start): no method moves along Jᵀe = 0 (the saddle-escape layer, core/ik/layers)
+      out.push(note(h('span', { class: 'kp-clamp' }, 'saddle'), ': the method\'s own step made no progress (Jᵀe ≈ 0), so the chain turns where ½|e|² curves down'));
+      out.push(eq(v('Δθ'), ' = ±Δθ', h('sub', {}, 'max'), ' ', v('d'), ',  ', v('d'), h('sup', {}, 'T'), v('H'), v('d'), ' < 0'));
+    } else if (j.newton) {
+      // a target out of reach: the Newton-stretch layer's step instead of the method's (core/ik/newtonStretch.ts)
+      out.push(note(h('span', { class: 'kp-clamp' }, 'out of reach'), ': a Newton step on ½|e|², not the method\'s own (which stalls when e cannot vanish)'));
+      out.push(eq('(', v('H'), ' + ', v('μ'), v('I'), ')', v('Δθ'), ' = ', v('J', undefined, 'T'), v('e'), ',  ', v('H'), ' = ', v('J', undefined, 'T'), v('J'), ' − Σ e·∂²p/∂θ²'));
+      out.push(eq(v('μ'), ' = ', n(num(j.mu ?? NaN, 3))));
     }
     out.push(eq(v('e'), ' = ', v('t'), ' − ', v('p'), ' = ', e, j.m > 3 ? ' (m, rad)' : ' m'));
     out.push(eq(v('Δθ'), ' = ', dq, ' °'));

@@ -1,124 +1,118 @@
 /**
- * The solver parameters the page lets a user set: labels, units, ranges, and strict validation with
- * messages written for students ("λ must be 0 or more; got −1"). Used by the parameter panel, the
- * URL reader and widget configs alike. Values are in the core's units (radians, metres); angles are
- * shown in degrees.
+ * The solver options the page lets a user set, read from the core's registry
+ * (src/core/ik/registry.ts: OPTIONS, checkOption, SOLVER_INFO): labels, help, units, ranges and the
+ * students' messages all come from there. The page adds only what is the page's own: the live-IK
+ * budget (iterationsPerFrame), how a value is shown (degrees for radians, a step for the field) and
+ * which fields the parameter panel shows for a solver. Used by the parameter panel, the URL reader
+ * and the controller alike. Values are in the core's units (radians, metres).
  */
-import type { SolverName, SolverOptions } from '../core/ik/types';
-import { DEFAULT_OPTIONS } from '../core/ik/types';
+import {
+  OPTIONS, SOLVER_INFO, checkOption, mapLegacyOptions, presetOptions,
+  type LayerKey, type OptionKey, type OptionSpec,
+} from '../core/ik/registry';
+import type { SolverName, SolverOptions, Variant } from '../core/ik/types';
 
-export type ParamKey = keyof SolverOptions | 'iterationsPerFrame';
-
-export interface ParamSpec {
-  key: ParamKey;
-  label: string;
-  /** short help shown under the field */
-  help: string;
-  kind: 'number' | 'integer' | 'choice';
-  /** 'deg': stored in radians, shown in degrees */
-  unit?: 'm' | 'deg' | '';
-  min?: number;
-  /** true: min itself is not allowed */
-  minExclusive?: boolean;
-  max?: number;
-  /** Infinity is allowed (shown as an "off" checkbox) */
-  allowInfinity?: boolean;
-  choices?: readonly (string | number)[];
-  /** which solvers read it; undefined = every solver (the iteration loop) */
-  solvers?: readonly SolverName[];
-  step?: number;
-}
+export type ParamKey = OptionKey | 'iterationsPerFrame';
 
 export const ITERATIONS_PER_FRAME_DEFAULT = 20;
 
-export const PARAMS: readonly ParamSpec[] = [
-  { key: 'lambda', label: 'Damping λ', help: 'Δθ = Jᵀ(JJᵀ + λ²I)⁻¹e: larger λ is steadier near singularities, slower to converge.', kind: 'number', unit: '', min: 0, max: 100, solvers: ['dls'], step: 0.01 },
-  { key: 'alphaMode', label: 'Step size α', help: 'optimal: Buss’s α = ⟨e, JJᵀe⟩ / ⟨JJᵀe, JJᵀe⟩; fixed: the α below.', kind: 'choice', choices: ['optimal', 'fixed'], solvers: ['jacobian-transpose'] },
-  { key: 'alpha', label: 'Fixed α', help: 'Used when the step size is “fixed”.', kind: 'number', unit: '', min: 0, minExclusive: true, max: 100, solvers: ['jacobian-transpose'], step: 0.01 },
-  { key: 'cutoff', label: 'Singular-value cut-off', help: 'σ below cut-off × σmax count as 0 in J† (Buss: 0.01).', kind: 'number', unit: '', min: 0, max: 0.99, solvers: ['pseudo-inverse'], step: 0.001 },
-  { key: 'gammaMax', label: 'Largest joint change γmax', help: 'SDLS clamps each singular direction’s change (Buss & Kim: 45°).', kind: 'number', unit: 'deg', min: 0, minExclusive: true, max: Math.PI, solvers: ['sdls'], step: 1 },
-  { key: 'damping', label: 'Damping (max turn per joint)', help: 'The lecture’s damping: no joint turns more than this in one update.', kind: 'number', unit: 'deg', min: 0, minExclusive: true, max: Math.PI, allowInfinity: true, solvers: ['ccd'], step: 1 },
-  { key: 'overshoot', label: 'Overshoot factor', help: 'Each turn is multiplied by this (1 = plain CCD; above 1 overshoots the target).', kind: 'number', unit: '', min: 0, minExclusive: true, max: 3, solvers: ['ccd'], step: 0.05 },
-  { key: 'maxStep', label: 'Max angle per iteration', help: 'The largest joint change of one iteration.', kind: 'number', unit: 'deg', min: 0, minExclusive: true, max: 20, allowInfinity: true, solvers: ['jacobian-transpose', 'pseudo-inverse', 'dls'], step: 1 },
-  { key: 'clampDistance', label: 'Target clamp distance', help: 'Buss’s target clamping: e is shortened to at most this length per iteration.', kind: 'number', unit: 'm', min: 0, minExclusive: true, max: 1000, allowInfinity: true, solvers: ['jacobian-transpose', 'dls', 'sdls'], step: 0.01 },
-  { key: 'elbow', label: 'Elbow', help: 'Which of the two solutions: elbow up (+1) or down (−1).', kind: 'choice', choices: [1, -1], solvers: ['analytic'] },
-  { key: 'tolerance', label: 'Tolerance', help: 'Converged when every effector is this close to its target.', kind: 'number', unit: 'm', min: 0, minExclusive: true, max: 10, step: 0.0001 },
-  { key: 'maxIterations', label: 'Iteration cap', help: 'Stop after this many iterations.', kind: 'integer', unit: '', min: 1, max: 100000, step: 1 },
-  { key: 'iterationsPerFrame', label: 'Iterations per frame (live IK)', help: 'Live IK spends at most this many iterations (and 8 ms) per frame.', kind: 'integer', unit: '', min: 1, max: 1000, step: 1 },
-];
+/** The page's own option (live IK's budget per frame), in the registry's shape. */
+export const ITERATIONS_PER_FRAME: OptionSpec = {
+  key: 'iterationsPerFrame' as OptionKey, label: 'Iterations per frame (live IK)', help: 'Live IK spends at most this many iterations (and 8 ms) per frame.',
+  type: 'integer', unit: '', min: 1, max: 1000, default: ITERATIONS_PER_FRAME_DEFAULT,
+};
 
-export const PARAM_BY_KEY: Readonly<Record<string, ParamSpec>> = Object.fromEntries(PARAMS.map((p) => [p.key, p]));
+/** The options the page accepts besides the registry's: the page's own, and today's renamed ones (mapped by mapLegacyOptions). */
+export const PAGE_OPTION_KEYS: readonly string[] = ['iterationsPerFrame', 'dampingMode'];
 
-/** The parameters shown for a solver, in panel order. */
-export function paramsFor(solver: SolverName): ParamSpec[] {
-  return PARAMS.filter((p) => !p.solvers || p.solvers.includes(solver));
+/**
+ * Field names the panel had before the registry, kept so that scripts and tests that find a field
+ * by its accessible name keep working (the registry calls maxStep "Max change per iteration").
+ */
+const KEPT_FIELD_LABELS: Partial<Record<ParamKey, string>> = { maxStep: 'Max angle per iteration' };
+
+/** The spec of an option the page knows, or undefined. */
+export function specOf(key: string): OptionSpec | undefined {
+  if (key === 'iterationsPerFrame') return ITERATIONS_PER_FRAME;
+  return (OPTIONS as Record<string, OptionSpec>)[key];
 }
 
-export type Checked<T> = { ok: true; value: T } | { ok: false; message: string };
-
-function fmt(x: number, unit?: string): string {
-  if (x === Infinity) return 'off';
-  if (unit === 'deg') return `${round(x * 180 / Math.PI)}°`;
-  return `${round(x)}${unit ? ` ${unit}` : ''}`;
+/** A field's label in the panel. */
+export function fieldLabel(spec: OptionSpec): string {
+  return KEPT_FIELD_LABELS[spec.key as ParamKey] ?? spec.label;
 }
 
-function round(x: number): string {
-  return Number.isInteger(x) ? String(x) : String(Number(x.toPrecision(4)));
-}
-
-/** Checks a value (core units) against its spec. */
-export function checkParam(spec: ParamSpec, value: unknown): Checked<number | string> {
-  const name = spec.label;
-  if (spec.kind === 'choice') {
-    const v = typeof spec.choices![0] === 'number' && typeof value === 'string' ? Number(value) : value;
-    if (spec.choices!.includes(v as string | number)) return { ok: true, value: v as string | number };
-    return { ok: false, message: `${name} must be one of ${spec.choices!.join(', ')}; got ${describe(value)}.` };
-  }
-  if (typeof value !== 'number' || Number.isNaN(value)) return { ok: false, message: `${name} must be a number; got ${describe(value)}.` };
-  if (value === Infinity && spec.allowInfinity) return { ok: true, value };
-  if (!Number.isFinite(value)) return { ok: false, message: `${name} must be a finite number${spec.allowInfinity ? ' (or off)' : ''}; got ${describe(value)}.` };
-  if (spec.kind === 'integer' && !Number.isInteger(value)) return { ok: false, message: `${name} must be a whole number; got ${describe(value)}.` };
-  const { min, max } = spec;
-  if (min !== undefined && (value < min || (spec.minExclusive && value === min))) {
-    return { ok: false, message: `${name} must be ${spec.minExclusive ? 'greater than' : 'at least'} ${fmt(min, spec.unit)}; got ${fmt(value, spec.unit)}.` };
-  }
-  if (max !== undefined && value > max) return { ok: false, message: `${name} must be at most ${fmt(max, spec.unit)}; got ${fmt(value, spec.unit)}.` };
-  return { ok: true, value };
-}
-
-function describe(v: unknown): string {
-  if (typeof v === 'string') return JSON.stringify(v.slice(0, 30));
-  if (typeof v === 'number') return String(v);
-  return typeof v;
+/** The numeric parameter that goes with a layer, edited in the field under its checkbox (the layer's own value, or its parameter). */
+export function layerParameter(key: LayerKey): OptionSpec | null {
+  if (key === 'ccdLookahead') return OPTIONS.lookaheadMaxVariables;
+  const spec = OPTIONS[key];
+  return spec.type === 'number' || spec.type === 'integer' ? spec : null;
 }
 
 /**
- * Validates a set of user options; returns the good ones and a message per bad one (the bad ones are
- * dropped, so the previous or default value stays).
+ * The fields of the parameter panel for a solver, in order: the method's own parameters (registry
+ * SOLVER_INFO.params), then the loop's tolerance and iteration cap, then (live IK) the frame budget.
+ * The layers' numeric values sit with their checkboxes (layerParameter).
  */
-export function checkOptions(input: Record<string, unknown>): { options: Partial<SolverOptions> & { iterationsPerFrame?: number }; messages: string[] } {
+export function paramsFor(solver: SolverName, mode: string): OptionSpec[] {
+  const out = SOLVER_INFO[solver].params.map((k) => OPTIONS[k]);
+  if (SOLVER_INFO[solver].iterative) out.push(OPTIONS.tolerance, OPTIONS.maxIterations);
+  if (mode === 'ik') out.push(ITERATIONS_PER_FRAME);
+  return out;
+}
+
+/** Checks one value (core units) against its spec: the registry's checkOption and its messages. */
+export const checkParam = checkOption;
+
+export type PageOptions = Partial<SolverOptions> & { iterationsPerFrame?: number };
+
+/**
+ * Validates a set of user options (a script's, a link's, a widget's); returns the good ones and a
+ * message per bad one (the bad ones are dropped, so the previous or default value stays). Today's
+ * renamed options are mapped first (`dampingMode`, registry mapLegacyOptions).
+ */
+export function checkOptions(input: Record<string, unknown>): { options: PageOptions; messages: string[] } {
   const options: Record<string, unknown> = {};
   const messages: string[] = [];
-  for (const [key, value] of Object.entries(input)) {
+  let given: Record<string, unknown> = input;
+  if ('dampingMode' in input) {
+    given = mapLegacyOptions(input);
+    if ('dampingMode' in given) {
+      messages.push(`Damping mode (an older option) must be "adaptive" or "fixed"; got ${JSON.stringify(String(given.dampingMode).slice(0, 30))}.`);
+      const { dampingMode: _unused, ...rest } = given;
+      given = rest;
+    }
+  }
+  for (const [key, value] of Object.entries(given)) {
     if (value === undefined) continue;
-    const spec = PARAM_BY_KEY[key];
-    if (!spec) {
-      if (key in DEFAULT_OPTIONS) { options[key] = value; continue; }
-      messages.push(`There is no solver option called ${JSON.stringify(key.slice(0, 30))}.`);
+    const spec = specOf(key);
+    if (!spec) { messages.push(`There is no solver option called ${JSON.stringify(key.slice(0, 30))}.`); continue; }
+    if (key === 'variant' && value === 'custom') {
+      messages.push('The variant is "lecture" or "enhanced" ("custom" is what the page calls a variant whose layers were changed: set the layers themselves). The lecture variant is used.');
       continue;
     }
-    const r = checkParam(spec, value);
+    const r = checkOption(spec, value);
     if (r.ok) options[key] = r.value;
-    else messages.push(r.message);
+    else messages.push(key === 'variant' ? `${r.message} The lecture variant is used.` : r.message);
   }
-  return { options: options as Partial<SolverOptions> & { iterationsPerFrame?: number }, messages };
+  return { options: options as PageOptions, messages };
+}
+
+/** The registry's preset of a variant: the value of every option there. */
+export function presetValue(variant: Variant, key: OptionKey): unknown {
+  return (presetOptions(variant) as unknown as Record<string, unknown>)[key];
 }
 
 /** Display value of a parameter (degrees for angles). */
-export function toDisplay(spec: ParamSpec, v: number): number {
-  return spec.unit === 'deg' ? (v * 180) / Math.PI : v;
+export function toDisplay(spec: OptionSpec, v: number): number {
+  return spec.unit === 'rad' ? (v * 180) / Math.PI : v;
 }
 
-export function fromDisplay(spec: ParamSpec, v: number): number {
-  return spec.unit === 'deg' ? (v * Math.PI) / 180 : v;
+export function fromDisplay(spec: OptionSpec, v: number): number {
+  return spec.unit === 'rad' ? (v * Math.PI) / 180 : v;
+}
+
+/** The unit shown beside a field. */
+export function displayUnit(spec: OptionSpec): string {
+  return spec.unit === 'rad' ? '°' : spec.unit === 'm' ? 'm' : spec.unit === 'm|rad' ? '° or m' : '';
 }

@@ -4,7 +4,6 @@
  * as a vertical marker. Clicking the plot goes to that iteration.
  */
 import type { Controller } from '../app/controller';
-import { labelOf } from '../app/controller';
 import { h, svg, setText } from './dom';
 import { num } from './format';
 import { css, PALETTES } from '../view/palette';
@@ -76,7 +75,7 @@ export class ErrorPlot {
         n = s.errors(buf);
         values = buf.slice(0, n);
       }
-      series.push({ name: labelOf(s.solverName), values, n, color: css(colors[i % colors.length]) });
+      series.push({ name: c.laneLabel(i), values, n, color: css(colors[i % colors.length]) });
     });
     const tol = c.main?.options.tolerance ?? 1e-3;
     let lo = Infinity, hi = 0, xMax = 1;

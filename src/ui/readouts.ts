@@ -4,6 +4,7 @@
  */
 import type { Controller } from '../app/controller';
 import { labelOf } from '../app/controller';
+import { SOLVER_INFO } from '../core/ik/registry';
 import { h, setText } from './dom';
 import { fixed, num, plain, STATUS_TEXT } from './format';
 
@@ -64,11 +65,11 @@ export class Readouts {
     if (sk && c.mode === 'fk') setText(this.effector, `(${fixed(sk.effectorFrame[12], 2)}, ${fixed(sk.effectorFrame[13], 2)}, ${fixed(sk.effectorFrame[14], 2)})`);
     setText(this.frame, c.frameMs ? c.frameMs.toFixed(1) : '–');
     if (this.frameChip) this.frameChip.hidden = !c.frameMs;
-    setText(this.solver, c.mode === 'fk' ? 'FK' : c.race ? `Race ×${c.race.length}` : labelOf(c.solver));
+    setText(this.solver, c.mode === 'fk' ? 'FK' : c.race ? `Race ×${c.race.length}` : SOLVER_INFO[c.solver].iterative ? `${labelOf(c.solver)} · ${c.variant}` : labelOf(c.solver));
   }
 }
 
-/** Lane captions for a race: solver, iteration, error, status over each lane. */
+/** Lane captions for a race: solver (with its variant when two lanes run the same solver), iteration, error, status over each lane. */
 export class LaneCaptions {
   readonly el: HTMLElement;
   private items: { root: HTMLElement; name: HTMLElement; value: HTMLElement }[] = [];
@@ -95,7 +96,7 @@ export class LaneCaptions {
       it.root.style.left = `${r.x + 8}px`;
       it.root.style.top = `${r.y + 8}px`;
       it.root.style.maxWidth = `${Math.max(80, r.width - 16)}px`;
-      setText(it.name, labelOf(c.lanes[i].session.solverName));
+      setText(it.name, c.laneLabel(i));
       setText(it.value, ` · it ${c.iteration(i)} · ${num(c.error(i), 2)} m · ${c.status(i)}`);
       it.root.dataset.status = c.status(i);
     });

@@ -3,7 +3,7 @@
  * the race set-up, and the keyboard help dialog.
  */
 import type { Controller } from '../app/controller';
-import { labelOf } from '../app/controller';
+import { SOLVER_LABELS } from '../core/ik/registry';
 import { SOLVER_NAMES, type SolverName } from '../core/ik/types';
 import { h, setText, uid } from './dom';
 import { parseNumber } from './urlState';
@@ -99,7 +99,7 @@ export class RacePanel {
         ...SOLVER_NAMES.map((s) => {
           const input = h('input', { type: 'checkbox', value: s, onchange: () => this.update() });
           this.boxes.set(s, input);
-          return h('label', { class: 'kp-check' }, input, h('span', {}, labelOf(s)));
+          return h('label', { class: 'kp-check' }, input, h('span', {}, SOLVER_LABELS[s]));
         })),
       h('div', { class: 'kp-editor-actions' }, this.button), this.note);
     for (const s of ['ccd', 'jacobian-transpose', 'dls', 'fabrik'] as SolverName[]) this.boxes.get(s)!.checked = true;

@@ -8,9 +8,11 @@
  */
 import type { ChainDescription } from '../core/chain/types';
 import { SOLVER_NAMES, type SolverName } from '../core/ik/types';
-import type { Mode, Vec3 } from '../app/types';
+import { OPTIONS, type OptionSpec } from '../core/ik/registry';
+import type { Mode, PageVariant, RaceEntry, Vec3 } from '../app/types';
 import { MODES } from '../app/types';
-import { PARAMS, checkParam } from './params';
+import { checkRace } from '../app/race';
+import { ITERATIONS_PER_FRAME, PAGE_OPTION_KEYS, checkParam } from './params';
 import type { CameraState } from '../view/viewport';
 
 export interface LinkState {
@@ -20,6 +22,11 @@ export interface LinkState {
   /** the chain data as JSON text (from the link, not yet validated) */
   chainText?: string;
   solver?: SolverName;
+  /**
+   * `variant=lecture|enhanced|custom`: the preset of the layers; 'custom' carries every layer that
+   * differs from the lecture variant in the options. A link without it opens the lecture variant.
+   */
+  variant?: PageVariant;
   mode?: Mode;
   /** the run's start pose */
   q?: number[];
@@ -28,12 +35,14 @@ export interface LinkState {
   rpy?: Vec3[];
   iteration?: number;
   sub?: number;
-  options?: Record<string, number | string>;
+  /** solver options by name (the registry's keys; booleans as true/false, Infinity as inf) */
+  options?: Record<string, number | string | boolean>;
   locked?: number[];
   obstacles?: boolean;
   /** the obstacle spheres when moved from their default place: `obs=x,y,z,r;…` (metres) */
   obstacleList?: { center: Vec3; radius: number }[];
-  race?: SolverName[];
+  /** entries 'ccd' or 'ccd:enhanced' */
+  race?: RaceEntry[];
   camera?: CameraState;
   theme?: 'light' | 'projector';
 }
@@ -49,6 +58,12 @@ export const MAX_LINK_ITERATION = 5000;
 export const MAX_CHAIN_PARAM = 200_000;
 
 const NUMBER = /^[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$/i;
+
+/** true / false (also 1 / 0, on / off), or null. */
+function parseBoolean(s: string): boolean | null {
+  const t = s.trim().toLowerCase();
+  return t === 'true' || t === '1' || t === 'on' ? true : t === 'false' || t === '0' || t === 'off' ? false : null;
+}
 
 /** A strict number: no "", no "Infinity" (unless allowed as "inf"), no hex, no trailing text. */
 export function parseNumber(s: string, allowInfinity = false): number | null {
@@ -100,6 +115,7 @@ export function encodeStateSync(s: LinkState, packedChain?: string): string {
   p.set('v', String(LINK_VERSION));
   if (s.chain) p.set('chain', s.chain);
   if (s.solver) p.set('solver', s.solver);
+  if (s.variant) p.set('variant', s.variant);
   if (s.race && s.race.length > 1) p.set('race', s.race.join(','));
   if (s.mode) p.set('mode', s.mode);
   if (s.q) p.set('q', s.q.map(num).join(','));
@@ -107,7 +123,7 @@ export function encodeStateSync(s: LinkState, packedChain?: string): string {
   if (s.rpy) p.set('rpy', vecs(s.rpy));
   if (s.iteration) p.set('it', String(s.iteration));
   if (s.sub) p.set('sub', String(s.sub));
-  if (s.options) for (const [k, v] of Object.entries(s.options)) p.set(k, v === Infinity ? 'inf' : String(v));
+  if (s.options) for (const [k, v] of Object.entries(s.options)) if (k !== 'variant') p.set(k, v === Infinity ? 'inf' : String(v));
   if (s.locked && s.locked.length) p.set('lock', s.locked.join(','));
   if (s.obstacles) p.set('obstacles', '1');
   if (s.obstacles && s.obstacleList && s.obstacleList.length) p.set('obs', s.obstacleList.map((o) => [...o.center, o.radius].map(num).join(',')).join(';'));
@@ -121,7 +137,10 @@ export function encodeStateSync(s: LinkState, packedChain?: string): string {
   return packedChain ? `${p.toString()}#cd=${packedChain}` : p.toString();
 }
 
-const KNOWN = new Set(['v', 'chain', 'cd', 'solver', 'race', 'mode', 'q', 't', 'rpy', 'it', 'sub', 'lock', 'obstacles', 'obs', 'view', 'cam', 'theme', ...PARAMS.map((x) => x.key)]);
+/** The solver options a link may carry: the registry's (but `variant`, a key of its own), and the page's (registry.ts, ./params.ts). */
+const LINK_OPTIONS: readonly OptionSpec[] = [...Object.values(OPTIONS).filter((o) => o.key !== 'variant'), ITERATIONS_PER_FRAME];
+
+const KNOWN = new Set(['v', 'chain', 'cd', 'solver', 'variant', 'race', 'mode', 'q', 't', 'rpy', 'it', 'sub', 'lock', 'obstacles', 'obs', 'view', 'cam', 'theme', ...LINK_OPTIONS.map((x) => x.key as string), ...PAGE_OPTION_KEYS]);
 
 /** Reads a query string (and the fragment, for `cd`). Bad values are dropped with a message each. Never throws. */
 export async function decodeState(search: string, hash = ''): Promise<{ state: LinkState; messages: string[] }> {
@@ -165,11 +184,18 @@ export async function decodeState(search: string, hash = ''): Promise<{ state: L
     if ((SOLVER_NAMES as readonly string[]).includes(solver)) state.solver = solver as SolverName;
     else messages.push(`The link asks for a solver ${JSON.stringify(solver.slice(0, 30))}, which does not exist; the solvers are ${SOLVER_NAMES.join(', ')}.`);
   }
+  const variant = p.get('variant');
+  if (variant !== null) {
+    if (variant === 'lecture' || variant === 'enhanced' || variant === 'custom') state.variant = variant;
+    else messages.push(`The link's variant ${JSON.stringify(variant.slice(0, 30))} is not one of lecture, enhanced, custom; the lecture variant is used.`);
+  }
   const race = p.get('race');
   if (race !== null) {
-    const list = race.split(',').filter((x) => (SOLVER_NAMES as readonly string[]).includes(x)) as SolverName[];
-    if (list.length >= 2 && list.length <= 4 && list.length === race.split(',').length) state.race = list;
-    else messages.push('The link\'s race needs 2 to 4 solver names separated by commas; it was ignored.');
+    const parts = race.split(',');
+    // the analytic solver's own check needs the chain: the page makes it
+    const { entries, messages: bad } = checkRace(parts.slice(0, 16), true);
+    if (entries && bad.length === 0 && entries.length === parts.length) state.race = entries;
+    else messages.push(`The link's race needs 2 to 4 solver names separated by commas (each may name a variant: ccd:enhanced); it was ignored.${bad.length ? ` ${bad[0]}` : ''}`);
   }
   const mode = p.get('mode');
   if (mode !== null) {
@@ -195,15 +221,21 @@ export async function decodeState(search: string, hash = ''): Promise<{ state: L
     if (v === null || !Number.isInteger(v) || v < 0 || v > 20_000) messages.push('The link\'s sub-step must be a whole number, 0 or more.');
     else state.sub = v;
   }
-  const options: Record<string, number | string> = {};
-  for (const spec of PARAMS) {
+  const options: Record<string, number | string | boolean> = {};
+  for (const spec of LINK_OPTIONS) {
     const raw = p.get(spec.key);
     if (raw === null) continue;
-    const value = spec.kind === 'choice' ? raw : parseNumber(raw, spec.allowInfinity);
-    if (value === null) { messages.push(`The link's ${spec.label} ${JSON.stringify(raw.slice(0, 20))} is not a number; the default is used.`); continue; }
+    const value = spec.type === 'choice' ? raw : spec.type === 'boolean' ? parseBoolean(raw) : parseNumber(raw, spec.allowInfinity);
+    if (value === null) { messages.push(`The link's ${spec.label} ${JSON.stringify(raw.slice(0, 20))} is not ${spec.type === 'boolean' ? 'true or false' : 'a number'}; the default is used.`); continue; }
     const r = checkParam(spec, value);
     if (r.ok) options[spec.key] = r.value;
     else messages.push(`From the link: ${r.message} The default is used.`);
+  }
+  // older links: dampingMode=adaptive|fixed (mapped to the adaptive-damping layer when the page reads the options)
+  const dampingMode = p.get('dampingMode');
+  if (dampingMode !== null) {
+    if (dampingMode === 'adaptive' || dampingMode === 'fixed') options.dampingMode = dampingMode;
+    else messages.push(`The link's damping mode ${JSON.stringify(dampingMode.slice(0, 20))} is not adaptive or fixed; the default is used.`);
   }
   if (Object.keys(options).length) state.options = options;
   const lock = p.get('lock');

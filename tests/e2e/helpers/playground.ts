@@ -9,10 +9,10 @@ import { join } from 'node:path';
 export type Vec3 = [number, number, number];
 
 export interface PlaygroundState {
-  chain: string; solver: string; mode: string; iteration: number; subStep: number; error: number;
+  chain: string; solver: string; variant: 'lecture' | 'enhanced' | 'custom'; mode: string; iteration: number; subStep: number; error: number;
   status: string; playing: boolean; q: number[]; target: Vec3; targets: Vec3[];
   rpy: Vec3[] | null; obstacles: { center: Vec3; radius: number }[];
-  race: { solver: string; iteration: number; error: number; status: string }[];
+  race: { solver: string; variant: 'lecture' | 'enhanced' | 'custom'; iteration: number; error: number; status: string }[];
 }
 
 /** Records console errors, page errors and requests that leave the page's origin. */
