@@ -9,8 +9,8 @@
  * widget runs them.
  */
 import { parseAttributes, parseNumberWithPi } from './build/attributes';
-import { checkOptionsFor, parseOptionValue } from './solverSettings';
-import { OPTIONS, SOLVER_INFO, SOLVER_NAMES_IN_MENU_ORDER, checkOption, type OptionKey } from '../core/ik/registry';
+import { checkOptionsFor, layerName, parseOptionValue } from './solverSettings';
+import { OPTIONS, SOLVER_INFO, SOLVER_NAMES_IN_MENU_ORDER, checkOption, type LayerKey, type OptionKey } from '../core/ik/registry';
 import type { SolverName, SolverOptions } from '../core/ik/types';
 
 export interface RaceEntry {
@@ -27,8 +27,7 @@ const NAMES: readonly string[] = SOLVER_NAMES_IN_MENU_ORDER;
 function describe(key: string, raw: string): string {
   if (key === 'locked') return `${raw} locked`;
   if (key === 'variant') return raw;
-  const layer = OPTIONS[key as OptionKey]?.layer;
-  if (layer && raw === 'true') return layer.label.toLowerCase();
+  if (OPTIONS[key as OptionKey]?.layer && raw === 'true') return layerName(key as LayerKey);
   return `${key} ${raw}`;
 }
 

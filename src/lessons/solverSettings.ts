@@ -78,13 +78,17 @@ export function optionFromJson(key: string, value: unknown): number | string | b
   return value as number | string | boolean;
 }
 
-const lower = (text: string) => (/^[A-Z][a-z]/.test(text) ? text[0].toLowerCase() + text.slice(1) : text);
+/** A layer's label inside a sentence: "look-ahead", "line search", but "Newton stretch out of reach". */
+export function layerName(key: keyof typeof LAYERS): string {
+  const label = LAYERS[key].label;
+  return /^[A-Z][a-z]/.test(label) && !/^Newton\b/.test(label) ? label[0].toLowerCase() + label.slice(1) : label;
+}
 
 /** A layer that is on, in words: "look-ahead", "step clamp (0.5 rad)", "restarts (20)". */
 function layerWords(options: SolverOptions, key: keyof typeof LAYERS): string {
   const spec = OPTIONS[key];
   const value = options[key];
-  const name = lower(LAYERS[key].label);
+  const name = layerName(key);
   return typeof value === 'number' ? `${name} (${formatOption(spec, value)})` : name;
 }
 
@@ -102,7 +106,7 @@ export function variantCaption(solver: SolverName, options: SolverOptions): stri
   if (options.variant === 'enhanced') {
     const off = info.layers.filter((k) => k !== 'restarts' && k !== 'clampDistance' && !layerOn(options, k));
     const extra = info.layers.filter((k) => (k === 'restarts' || k === 'clampDistance') && layerOn(options, k));
-    return `enhanced variant${off.length ? ` without ${off.map((k) => lower(LAYERS[k].label)).join(', ')}` : ''}${extra.length ? ` + ${extra.map((k) => layerWords(options, k)).join(' + ')}` : ''}`;
+    return `enhanced variant${off.length ? ` without ${off.map((k) => layerName(k)).join(', ')}` : ''}${extra.length ? ` + ${extra.map((k) => layerWords(options, k)).join(' + ')}` : ''}`;
   }
   const on = info.layers.filter((k) => layerOn(options, k));
   return `lecture variant + ${on.map((k) => layerWords(options, k)).join(' + ')}`;

@@ -184,7 +184,7 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
     const angles = skeletons[0].variableUnit.every((u) => u === 0); // every variable an angle: show degrees
     const change = (r: Run) => (angles ? `${fmt((lastChange(r) * 180) / Math.PI, 2)}°` : fmt(lastChange(r), 4));
     table.replaceChildren(
-      h('thead', {}, h('tr', {}, ...['Solver', 'converged (error ≤ 1 mm) after', `error after ${iterations}`, `largest joint change in iteration ${iterations}`].map((c) => h('th', { scope: 'col' }, c)))),
+      h('thead', {}, h('tr', {}, ...['Solver', 'converged (error ≤ 1 mm) after', `error after ${iterations}`, 'last step’s largest Δθ'].map((c) => h('th', { scope: 'col' }, c)))),
       h('tbody', {}, ...runs.map((r, k) => h('tr', {},
         h('th', { scope: 'row' }, laneLabel(k)),
         h('td', { class: 'num' }, r.error ? r.error : r.converged === null ? 'not yet' : `${r.converged} iteration${r.converged === 1 ? '' : 's'}`),
