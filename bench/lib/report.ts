@@ -114,8 +114,9 @@ export function lectureVsPeerTable(summaries: PositionSummary[], chains: readonl
     const fab = find(summaries, chain, 'fabrik', 'lecture'), fik = find(summaries, chain, 'fik', null);
     const limit = LECTURE_CCD_LIMITS[chain];
     const brief = (s: PositionSummary | undefined) => (s ? `${pct(s.reachable.successRate)} · ${num(s.reachable.timeMedianUs)}` : '');
-    return [chain, brief(ccd), brief(three), ratio(ccd?.ratios['three-ccd']?.ratio), limit ? `1/${Math.round(1 / limit)}` : '', successGap(ccd, three), `${stretchedOf(ccd)} / ${stretchedOf(three)}`,
-      brief(fab), fik ? `${brief(fik)}${fik.joints === 'ball joints' ? ' ball' : ''}` : '', ratio(fab?.ratios.fik?.ratio), successGap(fab, fik), `${stretchedOf(fab)} / ${stretchedOf(fik)}`];
+    const pair = (x: PositionSummary | undefined, y: PositionSummary | undefined) => (x || y ? `${stretchedOf(x)} / ${stretchedOf(y)}` : '');
+    return [chain, brief(ccd), brief(three), ratio(ccd?.ratios['three-ccd']?.ratio), limit ? `1/${Math.round(1 / limit)}` : '', successGap(ccd, three), pair(ccd, three),
+      brief(fab), fik ? `${brief(fik)}${fik.joints === 'ball joints' ? ' ball' : ''}` : '', ratio(fab?.ratios.fik?.ratio), successGap(fab, fik), pair(fab, fik)];
   });
   if (rows.length === 0) return null;
   return {

@@ -445,8 +445,9 @@ function keepGoals(base: Baseline, pos: PositionSummary[], pose: PoseSummary[], 
       if (!s || s.reachable.count !== b.count || s.unreachable.count !== b.unreachableCount) continue;
       compared++;
       const r: string[] = [];
-      if (s.reachable.successRate < b.successRate) r.push(`success ${pct(s.reachable.successRate)} < ${pct(b.successRate)}`);
-      if (b.stretchedRate !== null && s.unreachable.measured > 0 && s.unreachable.stretchedRate < b.stretchedRate) r.push(`stretched ${pct(s.unreachable.stretchedRate)} < ${pct(b.stretchedRate)}`);
+      // the baseline's shares are rounded to 0.1 %: compare counts of targets
+      if (s.reachable.success < Math.round(b.successRate * b.count)) r.push(`success ${pct(s.reachable.successRate)} < ${pct(b.successRate)}`);
+      if (b.stretchedRate !== null && s.unreachable.measured > 0 && s.unreachable.stretched < Math.round(b.stretchedRate * s.unreachable.measured)) r.push(`stretched ${pct(s.unreachable.stretchedRate)} < ${pct(b.stretchedRate)}`);
       if (s.nanCount + s.limitViolations > b.nanAndLimits) r.push(`NaN+limits ${s.nanCount + s.limitViolations} > ${b.nanAndLimits}`);
       if (slower(s.reachable.timeMedianUs, b.timeMedianUs)) r.push(`${short(s.reachable.timeMedianUs)} µs/solve vs ${short(b.timeMedianUs)} (×${(s.reachable.timeMedianUs / b.timeMedianUs).toFixed(2)})`);
       if (r.length) regressions.push(`${b.chain}: ${r.join(', ')}`);
@@ -468,7 +469,7 @@ function keepGoals(base: Baseline, pos: PositionSummary[], pose: PoseSummary[], 
       if (!s || s.count !== b.count) continue;
       compared++;
       const r: string[] = [];
-      if (s.successRate < b.successRate) r.push(`success ${pct(s.successRate)} < ${pct(b.successRate)}`);
+      if (Math.round(s.successRate * s.count) < Math.round(b.successRate * b.count)) r.push(`success ${pct(s.successRate)} < ${pct(b.successRate)}`);
       if (slower(s.timeMedianUs, b.timeMedianUs)) r.push(`median ${short(s.timeMedianUs)} µs vs ${short(b.timeMedianUs)} (×${(s.timeMedianUs / b.timeMedianUs).toFixed(2)})`);
       if (r.length) regressions.push(`${b.chain} ${b.restarts} restarts: ${r.join(', ')}`);
     }

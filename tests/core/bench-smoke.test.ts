@@ -30,7 +30,7 @@ describe('npm run bench -- --quick', () => {
       '--expose-gc', '--import', 'tsx', 'bench/run.ts', '--quick', '--targets', '2',
       '--chains', CHAINS.join(','), '--solvers', SOLVERS.join(','), '--peers', PEER,
       '--only', 'position,scale,alloc,mixed', '--sizes', '10,30', '--mixed', '1', '--out', out,
-    ], { cwd: root, stdio: 'pipe', timeout: 230_000 });
+    ], { cwd: root, stdio: 'pipe', timeout: 170_000 });
     const json = JSON.parse(readFileSync(join(out, 'latest.json'), 'utf8'));
     expect(json.format).toBe('kinematics-bench/2');
     expect(json.failures).toEqual([]);
@@ -138,5 +138,5 @@ describe('npm run bench -- --quick', () => {
     expect(md).toContain('| solver |');
     expect(md).toContain('CCD lecture');
     expect(md).toContain('CCD enhanced');
-  }, 240_000);
+  }, 180_000);
 });
