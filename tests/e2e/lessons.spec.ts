@@ -356,6 +356,37 @@ test.describe('around the lessons', () => {
     });
   }
 
+  test('widgets say which variant they run; a race’s slider moves one option and races again', async ({ page }) => {
+    test.setTimeout(120_000);
+    const problems = watch(page);
+    const slug = (title: RegExp) => LESSONS.find((l) => title.test(l.title))!.slug;
+    await page.goto(`/learn/${slug(/cyclic coordinate descent/i)}.html`);
+    const stepper = page.locator('#ccd-3');
+    await stepper.scrollIntoViewIfNeeded();
+    await expect(stepper).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+    await expect(stepper.locator('.variant-note')).toHaveText(/CCD\), lecture variant$/);
+    const bias = page.locator('#ccd-bias');
+    await bias.scrollIntoViewIfNeeded();
+    await expect(bias).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+    await expect(bias.locator('.race-variant')).toHaveText(['lecture variant', 'lecture variant + look-ahead']);
+    await expect(bias).toHaveAttribute('data-state', /converged=1\d\d,1$/); // the lecture's rule: over 100 sweeps; the look-ahead: 1
+
+    await page.goto(`/learn/${slug(/inverting the jacobian/i)}.html`);
+    const race = page.locator('#jitter-reach');
+    await race.scrollIntoViewIfNeeded();
+    await expect(race).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+    const lastChange = (row: number) => race.locator('tbody tr').nth(row).locator('td').last();
+    await expect(lastChange(1)).toHaveText('0.00°'); // DLS, λ = 0.3 m: at rest
+    expect(parseFloat((await lastChange(0).textContent())!)).toBeGreaterThan(5); // the pseudo-inverse still jumps
+    const lambda = race.getByLabel(/^Damping λ/);
+    await lambda.focus();
+    await lambda.press('Home');
+    await expect(race).toHaveAttribute('data-state', /lambda=0\.020$/);
+    await expect(race.locator('.legend')).toContainText('DLS, damping λ 0.02 m');
+    expect(parseFloat((await lastChange(1).textContent())!)).toBeGreaterThan(1); // barely damped, DLS jitters too
+    expect(problems).toEqual([]);
+  });
+
   test('presentation mode enlarges the text and is remembered', async ({ page }) => {
     await page.goto(`/learn/${LESSONS[3].slug}.html`);
     const size = () => page.evaluate(() => parseFloat(getComputedStyle(document.documentElement).fontSize));
