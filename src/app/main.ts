@@ -128,10 +128,10 @@ async function start(): Promise<void> {
   const poseText = h('p', { class: 'kp-pose-text' });
   const panels = h('aside', { class: 'kp-panels', 'aria-label': 'Panels' },
     section('formula', 'Update formula', new FormulaPanel(c).el),
+    section('params', 'Solver: variant, layers, parameters', new ParamsPanel(c).el),
     section('plot', 'Error per iteration', new ErrorPlot(c).el),
     jacobianSection,
     section('joints', 'Joints', new JointsPanel(c).el),
-    section('params', 'Solver parameters', new ParamsPanel(c).el),
     section('target', 'Target', new TargetPanel(c).el, false),
     section('trace', 'Trace', new TracePanel(c).el, false),
     section('scene', 'Scene', new SceneOptions(c).el, false),

@@ -103,7 +103,7 @@ export function presetValue(variant: Variant, key: OptionKey): unknown {
   return (presetOptions(variant) as unknown as Record<string, unknown>)[key];
 }
 
-/** Display value of a parameter (degrees for angles). */
+/** Display value of a parameter (degrees for angles; a value in radians or metres, per joint variable, stays as it is). */
 export function toDisplay(spec: OptionSpec, v: number): number {
   return spec.unit === 'rad' ? (v * 180) / Math.PI : v;
 }
@@ -114,5 +114,5 @@ export function fromDisplay(spec: OptionSpec, v: number): number {
 
 /** The unit shown beside a field. */
 export function displayUnit(spec: OptionSpec): string {
-  return spec.unit === 'rad' ? '°' : spec.unit === 'm' ? 'm' : spec.unit === 'm|rad' ? '° or m' : '';
+  return spec.unit === 'rad' ? '°' : spec.unit === 'm' ? 'm' : spec.unit === 'm|rad' ? 'rad/m' : '';
 }

@@ -14,7 +14,11 @@ import { h, setText, uid } from './dom';
 import { checkParam, displayUnit, fieldLabel, fromDisplay, layerParameter, paramsFor, toDisplay } from './params';
 import { parseNumber } from './urlState';
 
-interface Field { spec: OptionSpec; input: HTMLInputElement | HTMLSelectElement; error: HTMLElement; layer: LayerKey | null }
+/** A field; `off`: the "on" checkbox of an option that Infinity switches off (CCD's damping); `layer`: the layer whose value or parameter it edits. */
+interface Field { spec: OptionSpec; input: HTMLInputElement | HTMLSelectElement; off: HTMLInputElement | null; error: HTMLElement; layer: LayerKey | null }
+
+/** The value an "on" checkbox starts an option at when its field is empty. */
+const STARTING_VALUE: Partial<Record<string, number>> = { damping: Math.PI / 18, lookaheadMaxVariables: 32 };
 interface LayerRow { key: LayerKey; box: HTMLInputElement; reason: HTMLElement; field: Field | null; node: HTMLElement }
 
 const VARIANT_TEXT: Record<string, string> = { lecture: 'Lecture', enhanced: 'Enhanced', custom: 'Custom' };
@@ -45,7 +49,7 @@ export class ParamsPanel {
     this.obstacleNote = h('p', { class: 'kp-note', role: 'status' });
     // the banner over the scene announces it; here it stays while it holds
     this.problem = h('p', { class: 'kp-field-error' });
-    this.layersBox = h('fieldset', { class: 'kp-fieldset kp-params' });
+    this.layersBox = h('fieldset', { class: 'kp-fieldset kp-layers' });
     this.fieldsBox = h('div', { class: 'kp-params' });
     this.el = h('div', { class: 'kp-params' }, this.variantRow, this.problem, this.obstacleNote, this.layersBox, this.fieldsBox);
     c.onChange(() => this.update());
@@ -59,24 +63,30 @@ export class ParamsPanel {
   }
 
   /** A labelled field for one option; `layer`: the layer whose value (or parameter) it edits. */
-  private field(spec: OptionSpec, layer: LayerKey | null): { field: Field; node: HTMLElement } {
+  private field(spec: OptionSpec, layer: LayerKey | null, help = true): { field: Field; node: HTMLElement } {
     const id = uid('param'), errId = `${id}-err`, helpId = `${id}-help`;
     const error = h('p', { id: errId, class: 'kp-field-error', role: 'alert' });
     let input: HTMLInputElement | HTMLSelectElement;
+    let off: HTMLInputElement | null = null;
     if (spec.type === 'choice') {
       input = h('select', { id, class: 'kp-select', 'aria-describedby': `${helpId} ${errId}` },
         ...spec.choices!.map((ch) => h('option', { value: String(ch), text: String(ch) === '1' ? '+1 (up)' : String(ch) === '-1' ? '−1 (down)' : String(ch) })));
     } else {
       input = h('input', { id, type: 'text', inputmode: 'decimal', class: 'kp-input', autocomplete: 'off', spellcheck: 'false', 'aria-describedby': `${helpId} ${errId}` });
       input.addEventListener('keydown', (e) => { if ((e as KeyboardEvent).key === 'Enter') this.commit(field); });
+      // Infinity is "off" (a layer's own value is switched by the layer's checkbox instead)
+      if (spec.allowInfinity && spec.key !== layer) {
+        off = h('input', { type: 'checkbox', 'aria-label': `${fieldLabel(spec)}: on` });
+        off.addEventListener('change', () => this.commit(field));
+      }
     }
     input.addEventListener('change', () => this.commit(field));
-    const field: Field = { spec, input, error, layer };
+    const field: Field = { spec, input, off, error, layer };
     const unit = displayUnit(spec);
     const node = h('div', { class: 'kp-param' },
       h('label', { for: id, class: 'kp-field-label' }, fieldLabel(spec)),
-      h('div', { class: 'kp-param-row' }, input, unit ? h('span', { class: 'kp-unit' }, unit) : null),
-      spec.help ? h('p', { id: helpId, class: 'kp-help' }, spec.help) : null,
+      h('div', { class: 'kp-param-row' }, off ? h('label', { class: 'kp-toggle' }, off, h('span', {}, 'on')) : null, input, unit ? h('span', { class: 'kp-unit' }, unit) : null),
+      help && spec.help ? h('p', { id: helpId, class: 'kp-help' }, spec.help) : null,
       error);
     return { field, node };
   }
@@ -94,8 +104,9 @@ export class ParamsPanel {
       box.addEventListener('change', () => c.setLayer(key, box.checked));
       const reason = h('p', { id: reasonId, class: 'kp-help' });
       const param = layerParameter(key);
-      const made = param ? this.field(param, key) : null;
-      return { key, box, reason, field: made?.field ?? null, node: h('div', { class: 'kp-param' },
+      // the layer's own value (a clamp, a factor, a count): the layer's help says what it is
+      const made = param ? this.field(param, key, param.key !== key) : null;
+      return { key, box, reason, field: made?.field ?? null, node: h('div', { class: 'kp-layer' },
         h('label', { class: 'kp-check', for: id }, box, h('span', {}, spec.label)),
         h('p', { id: helpId, class: 'kp-help' }, spec.help),
         reason,
@@ -115,6 +126,8 @@ export class ParamsPanel {
     const { spec } = f;
     let value: number | string;
     if (spec.type === 'choice') value = f.input.value;
+    else if (f.off && !f.off.checked) value = Infinity;
+    else if (f.off && (f.input as HTMLInputElement).value.trim() === '') value = STARTING_VALUE[spec.key] ?? 1; // switched on, empty: a sensible start
     else {
       const n = parseNumber((f.input as HTMLInputElement).value, spec.allowInfinity);
       if (n === null) return this.fail(f, `${fieldLabel(spec)} must be a number; got ${JSON.stringify((f.input as HTMLInputElement).value.slice(0, 20))}.`);
@@ -138,6 +151,7 @@ export class ParamsPanel {
     const v = this.current(f.spec.key);
     if (f.spec.type === 'choice') { f.input.value = String(v); return; }
     const off = v === Infinity || (f.layer !== null && f.layer === f.spec.key && !layerOn(this.c.effectiveOptions(), f.layer));
+    if (f.off) { f.off.checked = v !== Infinity; (f.input as HTMLInputElement).disabled = v === Infinity; }
     (f.input as HTMLInputElement).value = off ? '' : String(Number(toDisplay(f.spec, v as number).toPrecision(6)));
     (f.input as HTMLInputElement).placeholder = off ? 'off' : '';
   }

@@ -5,6 +5,7 @@
  */
 import { test, expect } from '@playwright/test';
 import { open, savedShot, frames, watch } from './helpers/playground';
+import type { Page, TestInfo } from '@playwright/test';
 
 const CASES = [
   // mid-sweep: damping (20° per joint update) keeps CCD from finishing in one sweep
@@ -58,5 +59,66 @@ test.describe('phone screenshots', () => {
     }
     await page.evaluate(() => window.scrollTo(0, document.body.scrollHeight));
     await savedShot(page, info, 'phone-panels');
+  });
+});
+
+/**
+ * The solver panel (Variant box, layer checkboxes with their help, the numeric layers' fields) for
+ * CCD, DLS with obstacles and FABRIK on the joint gallery: every control inside the panel, none on
+ * top of another, no sideways scroll; a screenshot of the panel each.
+ */
+async function solverPanelShots(page: Page, info: TestInfo, size: string, width: number): Promise<void> {
+  const cases = [
+    { name: 'ccd', q: 'chain=planar3&solver=ccd&mode=step' },
+    { name: 'dls-obstacles', q: 'chain=planar3&solver=dls&mode=step&variant=enhanced&obstacles=1&lineSearch=false' },
+    { name: 'fabrik-gallery', q: 'chain=joint-gallery&solver=fabrik&mode=step' },
+  ];
+  for (const c of cases) {
+    await open(page, c.q);
+    const panel = page.locator('#panel-params');
+    await panel.scrollIntoViewIfNeeded();
+    await expect(panel.getByRole('combobox', { name: 'Variant', exact: true })).toBeVisible();
+    expect(await page.evaluate(() => document.documentElement.scrollWidth)).toBeLessThanOrEqual(width);
+    const box = (await panel.boundingBox())!;
+    const boxes = await panel.locator('.kp-check, .kp-param-row, select, .kp-help, .kp-field-error, .kp-note').evaluateAll((els) => els
+      .filter((e) => (e as HTMLElement).offsetParent !== null)
+      .map((e) => { const r = e.getBoundingClientRect(); return { x: r.x, y: r.y, w: r.width, h: r.height, scroll: e.scrollWidth - e.clientWidth, text: (e.textContent ?? '').slice(0, 40) }; }));
+    expect(boxes.length).toBeGreaterThan(5);
+    const y0 = box.y - (await page.evaluate(() => window.scrollY));
+    for (const b of boxes) {
+      expect(b.x, `${b.text}: inside the panel (left)`).toBeGreaterThanOrEqual(box.x - 0.5);
+      expect(b.x + b.w, `${b.text}: inside the panel (right)`).toBeLessThanOrEqual(box.x + box.width + 0.5);
+      expect(b.scroll, `${b.text}: no text cut off sideways`).toBeLessThanOrEqual(1);
+    }
+    // the checkboxes' rows do not overlap each other
+    const rows = boxes.filter((b) => b.h > 0).map((b) => b);
+    const checks = await panel.locator('.kp-check').evaluateAll((els) => els.map((e) => { const r = e.getBoundingClientRect(); return { top: r.top, bottom: r.bottom }; }));
+    for (let i = 1; i < checks.length; i++) expect(checks[i].top, 'each layer below the one before').toBeGreaterThanOrEqual(checks[i - 1].bottom - 0.5);
+    expect(rows.length).toBeGreaterThan(0);
+    expect(y0).toBeDefined();
+    await frames(page, 2);
+    if (size === 'desktop') {
+      // the panel as it is seen (the side column scrolls), then all of it (a tall window: same width, same wrapping)
+      await savedShot(page, info, `solver-panel-${size}-${c.name}-page`);
+      const vp = page.viewportSize()!;
+      await page.setViewportSize({ width: vp.width, height: 2600 });
+      await frames(page, 2);
+      await savedShot(page, info, `solver-panel-${size}-${c.name}`, await panel.screenshot());
+      await page.setViewportSize(vp);
+    } else await savedShot(page, info, `solver-panel-${size}-${c.name}`, await panel.screenshot());
+  }
+}
+
+test.describe('solver panel', () => {
+  test.setTimeout(180_000);
+  test('desktop 1280×800: Variant box and layer checkboxes', async ({ page }, info) => {
+    await page.setViewportSize({ width: 1280, height: 800 });
+    await solverPanelShots(page, info, 'desktop', 1280);
+  });
+  test.describe('phone', () => {
+    test.use({ viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true, deviceScaleFactor: 2 });
+    test('phone 390×844: Variant box and layer checkboxes', async ({ page }, info) => {
+      await solverPanelShots(page, info, 'phone', 390);
+    });
   });
 });

@@ -415,9 +415,10 @@ test.describe('playground', () => {
 
   test('the update formula says when a Jacobian method takes a Newton step (target out of reach) or turns out of a saddle', async ({ page }) => {
     const panel = page.locator('#panel-formula');
-    // (2.9, 0, 0) lies on the straight chain's line, between its last joint and its tip: Jᵀe = 0
+    // (2.9, 0, 0) lies on the straight chain's line, between its last joint and its tip: Jᵀe = 0.
+    // The Newton stretch and the saddle escape are layers: the enhanced variant has them on
     for (const [t, kind] of [['4,3,0', 'newton'], ['0.8,0.9,0', 'own'], ['2.9,0,0', 'saddle']] as const) {
-      await open(page, `chain=planar10&solver=jacobian-transpose&mode=step&q=0,0,0,0,0,0,0,0,0,0&t=${t}`);
+      await open(page, `chain=planar10&solver=jacobian-transpose&variant=enhanced&mode=step&q=0,0,0,0,0,0,0,0,0,0&t=${t}`);
       await page.getByRole('button', { name: 'Step', exact: true }).click();
       await expect.poll(async () => (await state(page)).iteration).toBe(1);
       if (kind === 'newton') {

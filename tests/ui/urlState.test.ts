@@ -69,4 +69,31 @@ describe('link state', () => {
     expect((await decodeState('chain=planar2&speed=3&old=1')).messages).toEqual([expect.stringContaining('2 unknown settings "speed", "old"')]);
     expect((await decodeState('chain=planar2', '#cd=z!!!')).messages).toEqual([expect.stringContaining('damaged')]);
   });
+
+  it('reads and writes the variant, layers (true/false, inf) and race entries with a variant; older dampingMode is kept for the page to map', async () => {
+    const text = await encodeState({ chain: 'planar3', solver: 'ccd', variant: 'custom', options: { ccdLookahead: true, maxStep: Infinity, lambda: 0.2 }, race: ['ccd', 'ccd:enhanced'] });
+    expect(text).toContain('variant=custom');
+    expect(text).toContain('ccdLookahead=true');
+    expect(text).toContain('maxStep=inf');
+    const { state, messages } = await decodeState(text);
+    expect(messages).toEqual([]);
+    expect(state.variant).toBe('custom');
+    expect(state.options).toEqual({ ccdLookahead: true, maxStep: Infinity, lambda: 0.2 });
+    expect(state.race).toEqual(['ccd', 'ccd:enhanced']);
+    const old = await decodeState('chain=planar3&solver=dls&dampingMode=adaptive&lambda=0.3');
+    expect(old.messages).toEqual([]);
+    expect(old.state.options).toEqual({ lambda: 0.3, dampingMode: 'adaptive' });
+    expect(old.state.variant).toBeUndefined();
+  });
+
+  it('names a bad variant, layer value or race entry, and leaves it out', async () => {
+    const { state, messages } = await decodeState('chain=planar3&variant=best&ccdLookahead=maybe&race=ccd,ccd:nonsense&dampingMode=odd');
+    expect(state.variant).toBeUndefined();
+    expect(state.options).toBeUndefined();
+    expect(state.race).toBeUndefined();
+    expect(messages.join('\n')).toContain('variant "best"');
+    expect(messages.join('\n')).toContain('Look-ahead "maybe" is not true or false');
+    expect(messages.join('\n')).toContain('ccd:nonsense');
+    expect(messages.join('\n')).toContain('damping mode "odd"');
+  });
 });
