@@ -4,9 +4,16 @@
  * ids or their prefix before "/" (see ./summary.ts); the first key that matches wins. The long form,
  * with the numbers and how to reproduce them, is in bench/NOTES.md. A cause is printed only when the
  * goal is missed in the run at hand; it was found on the code of src/core 5c83c41b33de and c45bec10a106
- * (the runs of 2026-12-24): re-check it when the solvers change.
+ * (the runs of 2026-12-24 before the variants) and, for the lecture variant and the mixed chains,
+ * f2d8b72c4916 (2026-12-24 14:35–14:50): re-check it when the solvers change.
  */
 export const KNOWN_CAUSES: Record<string, string> = {
+  'lecture-ccd-vs-three/spatial7':
+    'success: three.js is not the lecture\'s rule on spatial chains. CCDIKSolver turns each link by the full 3-D angle between the unit vectors to the effector and the target, about their cross product, then keeps that quaternion\'s w and puts its axis on the hinge (`limitation`); the lecture turns by the angle between their projections on the plane normal to the axis. On planar chains the two agree (same success and iterations on planar3 and planar10); on spatial7 lecture CCD solves 95.6 % against 98.4 % (2026-12-24 14:35–14:46, src/core f2d8b72c4916). Time: 1/2.0 to 1/2.4. NOTES.md § Lecture CCD.',
+  'lecture-ccd-vs-three':
+    'the same sweeps as three.js (identical success and iterations on the planar chains), each dearer than 1/2 of three.js\'s: on planar3 a lecture sweep costs ≈ 0.6 µs of which the variant check (registry lectureStep, every CCD layer option read by key) ≈ 0.115 µs, the forward kinematics ending the sweep ≈ 0.13 µs, the per-sweep bookkeeping (layer trace reset, error before and after, orientation) ≈ 0.1 µs and ≈ 0.115 µs a joint update; without the sub-step record (pivot, effector, target, axis, flags) a sweep takes 10–15 % less; snake100: ≈ 16 µs a sweep, 4.7 µs of it forward kinematics. Measured with bench/probeCcd.ts and A/B copies of lecture/ccd.ts (2026-12-24, shared machine). NOTES.md § Lecture CCD.',
+  'mixed-ccd':
+    'enhanced CCD ends short on 4 of mixed12-3\'s 100 targets (over the 8 chains 99.5 % against DLS\'s 100 %; 2026-12-24 14:42, src/core f2d8b72c4916, with the ccdExtrapolate layer): 3 hit the 100-sweep cap and 1 stalls, 6.6e-3 to 0.18 m away, with 4 to 7 variables on their limits, among them the chain\'s three consecutive prismatic joints; DLS enhanced converges on the same 4 in 5 to 13 steps with other joints on limits. NOTES.md § Mixed chains.',
   'ccd-vs-three/spatial7':
     'spatial7 takes a median 3 look-ahead sweeps (≈ 3 µs each in the run of 2026-12-24) against three.js\'s 6 sweeps of ≈ 2.7 µs, so 1/3 of three.js\'s ≈ 17 µs a solve (≈ 5.6 µs) is out of reach of 3 sweeps; plain CCD needed about as many sweeps as three.js and succeeded less often when last measured (95.6 %). NOTES.md § CCD.',
   'fabrik-vs-fik':
