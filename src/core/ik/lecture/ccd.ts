@@ -117,10 +117,13 @@ function firstGoalMoved(problem: IkProblem, i: number): number {
  * ws.sums ← the rule's sums for joint i about pivot ws.pivot and unit axis ws.axis, over the goals it
  * moves (weights w): C = Σ w r⊥·d⊥, S = Σ w a·(r × d), W = Σ w, A = Σ w a·(t − p); an orientation
  * goal adds its effector's axes u_c, to be turned onto the goal's axes g_c, to C and S.
+ * A joint whose r⊥ or d⊥ is zero does not turn: C and S below the rounding of their terms (√(C² + S²)
+ * = |r⊥||d⊥| ≤ 1e-12 Σ w|r||d|) are set to 0, else atan2 would turn by an angle made of rounding
+ * errors (an effector on a wrist's own axis spun by up to π).
  */
 function hingeSums(problem: IkProblem, ws: CcdWorkspace, i: number): void {
   const sk = problem.skeleton, P = ws.effector, U = ws.effectorAxes, o = ws.pivot, a = ws.axis;
-  let C = 0, S = 0, W = 0, A = 0;
+  let C = 0, S = 0, W = 0, A = 0, N = 0;
   for (let g = 0; g < problem.goals.length; g++) {
     const goal = problem.goals[g];
     if (!sk.moves[goal.effector * sk.jointCount + i]) continue;
@@ -132,6 +135,7 @@ function hingeSums(problem: IkProblem, ws: CcdWorkspace, i: number): void {
     S += w * (a[0] * (ry * dz - rz * dy) + a[1] * (rz * dx - rx * dz) + a[2] * (rx * dy - ry * dx)); // a·(r × d)
     W += w;
     A += w * (da - ra); // a·(t − p)
+    N += w * Math.sqrt((rx * rx + ry * ry + rz * rz) * (dx * dx + dy * dy + dz * dz)); // |r||d|, the terms' size
     const R = goal.rotation, wo = goal.orientationWeight;
     if (!R || !(wo > 0)) continue;
     for (let c = 0; c < 3; c++) {
@@ -140,8 +144,10 @@ function hingeSums(problem: IkProblem, ws: CcdWorkspace, i: number): void {
       const ua = ux * a[0] + uy * a[1] + uz * a[2], ga = gx * a[0] + gy * a[1] + gz * a[2];
       C += wo * (ux * gx + uy * gy + uz * gz - ua * ga);
       S += wo * (a[0] * (uy * gz - uz * gy) + a[1] * (uz * gx - ux * gz) + a[2] * (ux * gy - uy * gx));
+      N += wo; // |u||g| = 1
     }
   }
+  if (!(C * C + S * S > 1e-24 * N * N)) { C = 0; S = 0; } // r⊥ or d⊥ zero: no turn
   const s = ws.sums;
   s.C = C; s.S = S; s.W = W; s.A = A;
 }
