@@ -793,7 +793,7 @@ export class Controller {
     this.obstacles = on && sk ? defaultObstacles(sk, this.homeQ, this.targets) : [];
     this.pause();
     // the obstacle-avoidance layer follows the obstacles (laneOptions)
-    for (const l of this.lanes) { l.session.problem.obstacles = this.obstacles; l.session.setOptions(this.laneOptions(l.session.solverName, l.variant)); }
+    for (const l of this.lanes) l.session.setObstacles(this.obstacles, this.laneOptions(l.session.solverName, l.variant));
     this.viewport?.lanes.forEach((s) => s.setObstacles(this.obstacles));
     if (this.viewport) this.viewport.obstacles = this.obstacles;
     this.changed();

@@ -156,8 +156,10 @@ export class IkSession {
     this.restart();
   }
 
-  setObstacles(obstacles: Obstacle[]): void {
+  /** Other obstacles (and the options that go with them: the page switches obstacle avoidance on with obstacles). */
+  setObstacles(obstacles: Obstacle[], options?: Partial<SolverOptions>): void {
     this.problem.obstacles = obstacles;
+    if (options) this.options = withDefaults(options);
     this.rebuildWorkspace();
     this.restart();
   }

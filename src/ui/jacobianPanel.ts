@@ -4,6 +4,7 @@
  * w = Πσᵢ (it falls to 0 at a singularity, where the ellipsoid in the scene collapses).
  */
 import type { Controller } from '../app/controller';
+import { manipulability } from '../core/math/linalg';
 import { h, setText } from './dom';
 import { fixed, num } from './format';
 import { css, PALETTES } from '../view/palette';
@@ -67,10 +68,12 @@ export class JacobianPanel {
     }
     if (!sigma && pose) sigma = pose.sigma.subarray(0, Math.min(3, n));
     // a planar chain's z row is zero, so its third σ is 0 by construction: show the plane's two
-    if (sigma && c.planar && m === 3 && sigma.length === 3) { sigma = Array.from(sigma).slice(0, 2); w = undefined; }
+    // (then the plane's 2×n Jacobian is what w measures)
+    let rows = m;
+    if (sigma && c.planar && m === 3) { sigma = Array.from(sigma).slice(0, 2); w = undefined; rows = 2; }
     if (this.parts.matrix) this.matrix(J, m, n, e);
     if (this.parts.matrix) this.deltaBars(dq, n);
-    if (this.parts.sigma) this.sigmaBars(sigma, w);
+    if (this.parts.sigma) this.sigmaBars(sigma, w ?? (sigma ? manipulability(sigma, rows, n) : undefined));
   }
 
   private matrix(J: Float64Array, m: number, n: number, e: Float64Array | null): void {
@@ -130,9 +133,8 @@ export class JacobianPanel {
       items.push(h('div', { class: 'kp-bar', role: 'listitem' }, h('span', { class: 'kp-bar-label' }, `σ${'₁₂₃₄₅₆'[i]}`), h('span', { class: 'kp-bar-track' }, bar), h('span', { class: 'kp-bar-value' }, num(sigma[i], 3))));
     }
     this.sigma.replaceChildren(...items);
-    let prod = 1;
-    for (let i = 0; i < sigma.length; i++) prod *= sigma[i];
-    const ww = w ?? prod;
+    // w from the trace, or the core's manipulability of J at the pose shown (core/math/linalg.ts: Π σᵢ, 0 when m > n)
+    const ww = w ?? 0;
     const min = sigma[sigma.length - 1];
     setText(this.manip, `w = Πσᵢ = ${num(ww, 3)}${this.c.planar ? ' (in the plane of motion)' : ''}; condition σmax/σmin = ${min > 1e-12 ? num(max / min, 3) : '∞'}${ww < 1e-6 ? ' — singular: some direction cannot be reached' : ''}.`);
   }

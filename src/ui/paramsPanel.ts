@@ -17,6 +17,9 @@ import { parseNumber } from './urlState';
 /** A field; `off`: the "on" checkbox of an option that Infinity switches off (CCD's damping); `layer`: the layer whose value or parameter it edits. */
 interface Field { spec: OptionSpec; input: HTMLInputElement | HTMLSelectElement; off: HTMLInputElement | null; error: HTMLElement; layer: LayerKey | null }
 
+/** Restarts act in solve(), around a whole run; the page steps one run (Step, Play, live IK), so it never restarts. */
+const RESTARTS_HERE = ' Here the page steps a single run, so it does not restart; the command line and the benchmark do.';
+
 /** The value an "on" checkbox starts an option at when its field is empty. */
 const STARTING_VALUE: Partial<Record<string, number>> = { damping: Math.PI / 18, lookaheadMaxVariables: 32 };
 interface LayerRow { key: LayerKey; box: HTMLInputElement; reason: HTMLElement; field: Field | null; node: HTMLElement }
@@ -48,7 +51,7 @@ export class ParamsPanel {
       h('p', { id: helpId, class: 'kp-help' }, OPTIONS.variant.help, ' Custom: a layer below differs from the preset.'));
     this.obstacleNote = h('p', { class: 'kp-note', role: 'status' });
     // the banner over the scene announces it; here it stays while it holds
-    this.problem = h('p', { class: 'kp-field-error' });
+    this.problem = h('p', { class: 'kp-solver-problem' });
     this.layersBox = h('fieldset', { class: 'kp-fieldset kp-layers' });
     this.fieldsBox = h('div', { class: 'kp-params' });
     this.el = h('div', { class: 'kp-params' }, this.variantRow, this.problem, this.obstacleNote, this.layersBox, this.fieldsBox);
@@ -56,10 +59,9 @@ export class ParamsPanel {
     this.update();
   }
 
-  private current(key: string): number | string | boolean {
-    const c = this.c;
-    if (key === 'iterationsPerFrame') return c.iterationsPerFrame;
-    return (c.effectiveOptions() as unknown as Record<string, number | string | boolean>)[key];
+  private current(key: string, options: SolverOptions): number | string | boolean {
+    if (key === 'iterationsPerFrame') return this.c.iterationsPerFrame;
+    return (options as unknown as Record<string, number | string | boolean>)[key];
   }
 
   /** A labelled field for one option; `layer`: the layer whose value (or parameter) it edits. */
@@ -108,7 +110,7 @@ export class ParamsPanel {
       const made = param ? this.field(param, key, param.key !== key) : null;
       return { key, box, reason, field: made?.field ?? null, node: h('div', { class: 'kp-layer' },
         h('label', { class: 'kp-check', for: id }, box, h('span', {}, spec.label)),
-        h('p', { id: helpId, class: 'kp-help' }, spec.help),
+        h('p', { id: helpId, class: 'kp-help' }, spec.help, key === 'restarts' ? RESTARTS_HERE : ''),
         reason,
         made?.node ?? null) };
     });
@@ -146,11 +148,11 @@ export class ParamsPanel {
     f.error.scrollIntoView?.({ block: 'nearest' });
   }
 
-  private show(f: Field): void {
+  private show(f: Field, options: SolverOptions): void {
     if (document.activeElement === f.input || f.input.getAttribute('aria-invalid')) return;
-    const v = this.current(f.spec.key);
+    const v = this.current(f.spec.key, options);
     if (f.spec.type === 'choice') { f.input.value = String(v); return; }
-    const off = v === Infinity || (f.layer !== null && f.layer === f.spec.key && !layerOn(this.c.effectiveOptions(), f.layer));
+    const off = v === Infinity || (f.layer !== null && f.layer === f.spec.key && !layerOn(options, f.layer));
     if (f.off) { f.off.checked = v !== Infinity; (f.input as HTMLInputElement).disabled = v === Infinity; }
     (f.input as HTMLInputElement).value = off ? '' : String(Number(toDisplay(f.spec, v as number).toPrecision(6)));
     (f.input as HTMLInputElement).placeholder = off ? 'off' : '';
@@ -177,10 +179,10 @@ export class ParamsPanel {
         // the layer's own number (a clamp, a factor, a count) is edited while the layer is on; a layer's parameter always
         const own = row.field.spec.key === row.key;
         (row.field.input as HTMLInputElement).disabled = own && !row.box.checked;
-        this.show(row.field);
+        this.show(row.field, options);
       }
     }
-    for (const f of this.fields) this.show(f);
+    for (const f of this.fields) this.show(f, options);
     // notes: the page's own switch (obstacles), and a solver that cannot work on this chain
     const ignores = c.obstacles.length > 0 && SOLVER_INFO[c.solver].iterative && !hasLayer(c.solver, 'obstacleAvoidance');
     setText(this.obstacleNote, avoiding ? 'Obstacle avoidance is on because the scene has obstacles.'

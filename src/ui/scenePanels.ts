@@ -5,6 +5,7 @@
 import type { Controller } from '../app/controller';
 import { SOLVER_LABELS } from '../core/ik/registry';
 import { SOLVER_NAMES, type SolverName } from '../core/ik/types';
+import type { RaceEntry } from '../app/types';
 import { h, setText, uid } from './dom';
 import { parseNumber } from './urlState';
 
@@ -90,10 +91,13 @@ export class RacePanel {
   private readonly boxes = new Map<SolverName, HTMLInputElement>();
   private readonly button: HTMLButtonElement;
   private readonly note: HTMLElement;
+  /** each solver twice: its lecture variant against its enhanced one */
+  private readonly both: HTMLInputElement;
 
   constructor(private readonly c: Controller) {
     this.button = h('button', { type: 'button', class: 'kp-btn kp-btn-small kp-btn-primary', onclick: () => this.toggle() });
     this.note = h('p', { class: 'kp-help' });
+    this.both = h('input', { type: 'checkbox', onchange: () => this.update() });
     this.el = h('div', { class: 'kp-race' },
       h('fieldset', { class: 'kp-fieldset' }, h('legend', { class: 'kp-field-label' }, 'Solvers (two to four)'),
         ...SOLVER_NAMES.map((s) => {
@@ -101,6 +105,7 @@ export class RacePanel {
           this.boxes.set(s, input);
           return h('label', { class: 'kp-check' }, input, h('span', {}, SOLVER_LABELS[s]));
         })),
+      h('label', { class: 'kp-check' }, this.both, h('span', {}, 'Lecture against enhanced: each solver twice, once in each variant (one or two solvers)')),
       h('div', { class: 'kp-editor-actions' }, this.button), this.note);
     for (const s of ['ccd', 'jacobian-transpose', 'dls', 'fabrik'] as SolverName[]) this.boxes.get(s)!.checked = true;
     c.onChange(() => this.update());
@@ -109,9 +114,15 @@ export class RacePanel {
 
   private chosen(): SolverName[] { return SOLVER_NAMES.filter((s) => this.boxes.get(s)!.checked && !this.boxes.get(s)!.disabled); }
 
+  /** The race's entries: the solvers chosen (each running the page's variant), or each twice, 'ccd:lecture' and 'ccd:enhanced'. */
+  private entries(): RaceEntry[] {
+    const chosen = this.chosen().filter((s) => !this.both.checked || s !== 'analytic');
+    return this.both.checked ? chosen.flatMap((s) => [`${s}:lecture`, `${s}:enhanced`] as RaceEntry[]) : chosen;
+  }
+
   private toggle(): void {
     if (this.c.race) this.c.setRace(null);
-    else this.c.setRace(this.chosen());
+    else this.c.setRace(this.entries());
   }
 
   update(): void {
@@ -120,10 +131,12 @@ export class RacePanel {
     const a = this.boxes.get('analytic')!;
     a.disabled = !analyticOk;
     if (!analyticOk) a.checked = false;
-    const n = this.chosen().length;
-    setText(this.button, c.race ? 'End the race' : `Race ${n} solvers`);
+    const n = this.entries().length;
+    setText(this.button, c.race ? 'End the race' : `Race ${n} ${this.both.checked ? 'lanes' : 'solvers'}`);
     this.button.disabled = !c.race && (n < 2 || n > 4);
-    setText(this.note, c.race ? 'Each lane starts from the same pose; Step, Play and dragging the target drive them all.' : n > 4 ? 'At most four solvers.' : 'The lanes share the chain, the target and the camera; the plot shows every error curve.');
+    setText(this.note, c.race ? 'Each lane starts from the same pose; Step, Play and dragging the target drive them all.'
+      : n > 4 ? (this.both.checked ? 'At most four lanes: choose one or two solvers.' : 'At most four solvers.')
+        : 'The lanes share the chain, the target and the camera; the plot shows every error curve.');
   }
 }
 

@@ -129,14 +129,16 @@ test.describe('hardening', () => {
   test('invalid parameter input shows its message under the field; the previous value stays', async ({ page }) => {
     await open(page, 'chain=planar3&solver=dls&mode=step');
     const lambda = page.getByLabel('Damping λ');
+    // the message under this field (the layers' fields come before it in the panel)
+    const lambdaError = page.locator('#panel-params .kp-param').filter({ has: lambda }).locator('.kp-field-error');
     await lambda.fill('-1');
     await lambda.press('Enter');
-    await expect(page.locator('#panel-params .kp-field-error').first()).toContainText('at least 0');
+    await expect(lambdaError).toContainText('at least 0');
     await page.getByRole('button', { name: 'Step', exact: true }).click();
     expect((await state(page)).iteration).toBe(1);
     await lambda.fill('0.2');
     await lambda.press('Enter');
-    await expect(page.locator('#panel-params .kp-field-error').first()).toBeEmpty();
+    await expect(lambdaError).toBeEmpty();
     const tol = page.getByLabel('Tolerance');
     await tol.fill('0');
     await tol.press('Enter');

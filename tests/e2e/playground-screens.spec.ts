@@ -80,22 +80,18 @@ async function solverPanelShots(page: Page, info: TestInfo, size: string, width:
     await expect(panel.getByRole('combobox', { name: 'Variant', exact: true })).toBeVisible();
     expect(await page.evaluate(() => document.documentElement.scrollWidth)).toBeLessThanOrEqual(width);
     const box = (await panel.boundingBox())!;
-    const boxes = await panel.locator('.kp-check, .kp-param-row, select, .kp-help, .kp-field-error, .kp-note').evaluateAll((els) => els
+    const boxes = await panel.locator('.kp-check, .kp-param-row, .kp-unit, select, .kp-help, .kp-field-error, .kp-note, .kp-solver-problem').evaluateAll((els) => els
       .filter((e) => (e as HTMLElement).offsetParent !== null)
       .map((e) => { const r = e.getBoundingClientRect(); return { x: r.x, y: r.y, w: r.width, h: r.height, scroll: e.scrollWidth - e.clientWidth, text: (e.textContent ?? '').slice(0, 40) }; }));
     expect(boxes.length).toBeGreaterThan(5);
-    const y0 = box.y - (await page.evaluate(() => window.scrollY));
     for (const b of boxes) {
       expect(b.x, `${b.text}: inside the panel (left)`).toBeGreaterThanOrEqual(box.x - 0.5);
       expect(b.x + b.w, `${b.text}: inside the panel (right)`).toBeLessThanOrEqual(box.x + box.width + 0.5);
       expect(b.scroll, `${b.text}: no text cut off sideways`).toBeLessThanOrEqual(1);
     }
     // the checkboxes' rows do not overlap each other
-    const rows = boxes.filter((b) => b.h > 0).map((b) => b);
     const checks = await panel.locator('.kp-check').evaluateAll((els) => els.map((e) => { const r = e.getBoundingClientRect(); return { top: r.top, bottom: r.bottom }; }));
     for (let i = 1; i < checks.length; i++) expect(checks[i].top, 'each layer below the one before').toBeGreaterThanOrEqual(checks[i - 1].bottom - 0.5);
-    expect(rows.length).toBeGreaterThan(0);
-    expect(y0).toBeDefined();
     await frames(page, 2);
     if (size === 'desktop') {
       // the panel as it is seen (the side column scrolls), then all of it (a tall window: same width, same wrapping)

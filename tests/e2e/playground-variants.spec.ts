@@ -224,6 +224,15 @@ test.describe('variants', () => {
     expect(s.race.map((r) => [r.solver, r.variant])).toEqual([['ccd', 'lecture'], ['dls', 'enhanced']]);
     await expect(page.locator('.kp-lane-caption strong')).toHaveText(['CCD', 'DLS']);
     expect(await page.evaluate(() => window.playground.link())).toContain('race=ccd%3Alecture%2Cdls');
+    // the Race panel: one solver, once in each variant
+    await page.evaluate(() => window.playground.load({ race: null }));
+    await page.locator('#panel-race > summary').click();
+    const race = page.locator('#panel-race');
+    for (const name of ['Jacobian transpose', 'Damped least squares (DLS)', 'FABRIK']) await race.getByRole('checkbox', { name, exact: true }).uncheck();
+    await race.getByRole('checkbox', { name: /^Lecture against enhanced/ }).check();
+    await race.getByRole('button', { name: 'Race 2 lanes' }).click();
+    s = await state(page);
+    expect(s.race.map((r) => [r.solver, r.variant])).toEqual([['ccd', 'lecture'], ['ccd', 'enhanced']]);
   });
 
   test('obstacles switch obstacle avoidance on (in either variant) for CCD and DLS, and say so; the others ignore them', async ({ page }) => {
@@ -249,7 +258,8 @@ test.describe('variants', () => {
     await expect(banner(page)).toContainText('FABRIK');
     await expect(banner(page)).toContainText('Enhanced');
     await expect(panel(page)).toContainText('Choose Enhanced');
-    await expect(page.locator('#panel-params .kp-field-error').filter({ hasText: 'FABRIK' })).toBeVisible();
+    await expect(page.locator('#panel-params .kp-solver-problem')).toBeVisible();
+    await expect(page.locator('#panel-params .kp-solver-problem')).toContainText('FABRIK');
     let s = await step(page);
     expect(s.iteration).toBe(0);
     await variantBox(page).selectOption('enhanced');

@@ -274,7 +274,8 @@ test.describe('playground', () => {
     const centre: Vec3 = [(pts[1][0] + pts[2][0]) / 2, (pts[1][1] + pts[2][1]) / 2, 0];
     await page.getByRole('button', { name: 'Reset', exact: true }).click();
     await page.locator('#panel-scene > summary').click();
-    await page.getByRole('checkbox', { name: /^Obstacle/ }).check();
+    // the Scene panel's checkbox (the Solver panel has the obstacle-avoidance layer's)
+    await page.locator('#panel-scene').getByRole('checkbox', { name: /^Obstacle/ }).check();
     await expect.poll(async () => (await state(page)).obstacles.length).toBe(1);
     const before = decodePng(await sceneShot(page));
     // drag the sphere from where it is to the centre found above (the top view: z stays 0)
