@@ -8,10 +8,10 @@
 import type { Plugin } from 'vite';
 import { join, resolve } from 'node:path';
 import { writeFileSync, mkdirSync } from 'node:fs';
-import { compileAll, errorPage, lessonFiles, LESSONS_DIR, OUTPUT_DIR, renderSite, writeSite } from './build/site';
+import { compileAll, compileTeacher, errorPage, lessonFiles, LESSONS_DIR, OUTPUT_DIR, renderSite, writeSite } from './build/site';
 
 export function lessonInputs(root: string): Record<string, string> {
-  return writeSite(root, renderSite(compileAll(root)));
+  return writeSite(root, renderSite(compileAll(root), compileTeacher(root)));
 }
 
 export function lessonsPlugin(): Plugin {
@@ -28,7 +28,7 @@ export function lessonsPlugin(): Plugin {
       const regenerate = (file: string) => {
         if (!(file.startsWith(lessonsDir) && file.endsWith('.md')) && !file.startsWith(chainsDir)) return;
         try {
-          writeSite(root, renderSite(compileAll(root)));
+          writeSite(root, renderSite(compileAll(root), compileTeacher(root)));
           server.config.logger.info(`[lessons] regenerated after a change in ${file.slice(root.length + 1)}`, { timestamp: true });
         } catch (error) {
           server.config.logger.error(`[lessons] ${(error as Error).message}`, { timestamp: true });
@@ -36,7 +36,7 @@ export function lessonsPlugin(): Plugin {
           mkdirSync(out, { recursive: true });
           const page = errorPage(error);
           writeFileSync(join(out, 'index.html'), page);
-          for (const f of lessonFiles(root)) writeFileSync(join(out, `${f.replace(/\.md$/, '').replace(/^\d+[-_]/, '')}.html`), page);
+          for (const f of [...lessonFiles(root), 'teacher.md']) writeFileSync(join(out, `${f.replace(/\.md$/, '').replace(/^\d+[-_]/, '')}.html`), page);
         }
         server.ws.send({ type: 'full-reload' });
       };

@@ -153,6 +153,37 @@ export const WIDGETS: Record<string, WidgetSpec> = {
     settings: { ...common, chain: 'chain', q: 'numbers' },
     required: ['chain'],
   },
+  'cosine-triangle': {
+    label: 'The law-of-cosines triangle',
+    summary: 'The two-link arm with the triangle of the law of cosines labelled on it (γ, β, φ, θ1, θ2), live with sliders for θ1 and θ2.',
+    outputs: ['gamma', 'beta', 'phi', 'theta1', 'theta2', 'piMinusGamma', 'r'],
+    settings: { ...common, l1: 'number', l2: 'number', theta1: 'number', theta2: 'number' },
+  },
+  'resolved-rate': {
+    label: 'Joint speeds and tip velocity',
+    summary: 'One slider per joint speed θ̇ᵢ, and the tip velocity ṗ = Jθ̇ drawn as an arrow (each joint’s share head to tail); "Move" shows where the tip really goes.',
+    outputs: ['pdx', 'pdy', 'speed'],
+    settings: { ...common, chain: 'chain', q: 'numbers', qdot: 'numbers' },
+    required: ['chain'],
+  },
+  'error-landscape': {
+    label: 'Error landscape',
+    summary: 'The two-link arm’s squared error |f(θ) − t|² as a contour map over (θ1, θ2), its minima, saddles and maximum, and the path of CCD, the transpose and DLS on it, step by step; drag the target or the start.',
+    outputs: ['step', 'errCcd', 'errTranspose', 'errDls', 'saddles'],
+    settings: { ...common, chain: 'chain', target: 'numbers', q: 'numbers', iterations: 'number', lambda: 'number' },
+  },
+  'null-space': {
+    label: 'Null space',
+    summary: 'planar3 with its tip pinned: a slider moves the joints along (I − J†J)z and the tip stays put; a secondary goal (away from the joint limits) uses the same motion.',
+    outputs: ['drift', 'H', 'nz'],
+    settings: { ...common, chain: 'chain', q: 'numbers', limit: 'number' },
+  },
+  'code-lab': {
+    label: 'Code lab',
+    summary: 'The lecture’s lab in the page: write ccdAngle(pivot, effector, target) or transposeStep(J, e) in JavaScript; Run grades it against the core’s lecture variant on several targets and draws the result.',
+    settings: { ...common, lab: 'enum:ccd-angle|transpose-step' },
+    required: ['lab'],
+  },
   perf: {
     label: 'Solver timing',
     summary: 'Time per iteration of the solvers on long chains, measured in this browser.',

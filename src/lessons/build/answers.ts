@@ -15,6 +15,7 @@ import { analyticJacobian } from '../../core/chain/jacobian';
 import { createSvdWorkspace, manipulability, svd } from '../../core/math/linalg';
 import { slideTheta1, slideTheta2, twoLinkFK, twoLinkIK, workspaceAnnulus } from '../../core/ik/analytic';
 import { parseAttributes } from './attributes';
+import { twoLinkSolutionCount } from '../model/twoLink';
 import { angleOut, num, nums, pick } from './answerArgs';
 import type { ChainLibrary } from './chains';
 import { AnswerError, type Computation } from './answerTypes';
@@ -120,6 +121,13 @@ export const COMPUTATIONS: Record<string, Computation> = {
       throw new AnswerError('out must be inner or outer');
     },
   },
+  solutions: {
+    summary: 'how many poses of the two-link arm put the tip at distance r from the shoulder: l1= l2= r= → "none", "one", "two" or "many" (infinitely many)',
+    run: (args) => {
+      const n = twoLinkSolutionCount(num(args, 'l1'), num(args, 'l2'), num(args, 'r'));
+      return n === 0 ? 'none' : n === 1 ? 'one' : n === 2 ? 'two' : 'many';
+    },
+  },
   subtree: {
     summary: 'how many joints a joint moves besides itself (its descendants in the tree): chain= joint=<name>',
     run: (args, chains) => {
@@ -132,6 +140,17 @@ export const COMPUTATIONS: Record<string, Computation> = {
         for (let j = sk.parent[i]; j >= 0; j = sk.parent[j]) if (j === root) { count++; break; }
       }
       return count;
+    },
+  },
+  'jacobian-size': {
+    summary: 'the size of a chain’s stacked Jacobian with every effector a goal: chain= rows=3|6 (position, or position and orientation, per effector) out=rows|cols',
+    run: (args, chains) => {
+      const sk = chains.skeleton(args.chain ?? 'humanoid');
+      const per = num(args, 'rows', 3);
+      if (per !== 3 && per !== 6) throw new AnswerError('rows is 3 (position goals) or 6 (pose goals)');
+      if (args.out === 'rows') return per * sk.effectorCount;
+      if (args.out === 'cols') return sk.dof;
+      throw new AnswerError('out must be rows or cols');
     },
   },
   jacobian: {

@@ -6,7 +6,7 @@
 import { SOLVERS } from './solverRegistry';
 import { makeProblem } from '../../core/ik/goals';
 import { solve, withDefaults } from '../../core/ik/solve';
-import { wrapAngle } from '../../core/ik/analytic';
+import { elbowOf } from '../model/twoLink';
 import type { IkProblem, Solver, SolverName, SolverOptions } from '../../core/ik/types';
 import { parseAttributes } from './attributes';
 import type { ChainLibrary } from './chains';
@@ -114,11 +114,11 @@ export const SOLVER_COMPUTATIONS: Record<string, Computation> = {
     },
   },
   elbow: {
-    summary: 'which way a solver bends a two-link arm: chain=planar2 q="…" target="x,y" solver=ccd → "up" (θ2 > 0, counter-clockwise) or "down"',
+    summary: 'which way a solver bends a two-link arm: chain=planar2 q="…" target="x,y" solver=ccd → "ccw" (bent counter-clockwise, θ2 ≥ 0) or "cw" (bent clockwise, θ2 < 0)',
     run: (args, chains) => {
       const { sk, result } = runSolver(args, chains);
       if (result.status !== 'converged') throw new AnswerError(`the solver did not converge (${result.status}): pick another start or target`);
-      return wrapAngle(sk.q[1]) > 0 ? 'up' : 'down';
+      return elbowOf(sk.q[1]);
     },
   },
   iterations: {
@@ -155,6 +155,34 @@ export const SOLVER_COMPUTATIONS: Record<string, Computation> = {
     run: (args, chains) => {
       const iterations = args.iterations ? num(args, 'iterations') : 40;
       return lastMove(args, chains, iterations) <= iterations / 2 ? 'settles' : 'jitters';
+    },
+  },
+  moves: {
+    summary: 'whether a solver moves the joints at all: chain= q= target= solver= [options] iterations=N (default 30) → "moves" (some joint changes by more than 1e-9 in N iterations) or "stays"',
+    run: (args, chains) => {
+      const problem = problemOf(args, chains);
+      const solver = solverNamed(args.solver ?? 'ccd');
+      const options = withDefaults(solverOptions(args));
+      const ws = solver.createWorkspace(problem, options);
+      const start = Float64Array.from(problem.skeleton.q);
+      const iterations = args.iterations ? num(args, 'iterations') : 30;
+      for (let i = 0; i < iterations; i++) solver.step(problem, ws, options);
+      return problem.skeleton.q.some((x, v) => Math.abs(x - start[v]) > 1e-9) ? 'moves' : 'stays';
+    },
+  },
+  'error-rises': {
+    summary: 'whether a solver’s error ever goes up from one iteration to the next: chain= q= target= solver= [options] iterations=N (default 30) → "rises" or "never"',
+    run: (args, chains) => {
+      const problem = problemOf(args, chains);
+      const solver = solverNamed(args.solver ?? 'ccd');
+      const options = withDefaults(solverOptions(args));
+      const ws = solver.createWorkspace(problem, options);
+      const iterations = args.iterations ? num(args, 'iterations') : 30;
+      for (let i = 0; i < iterations; i++) {
+        const trace = solver.step(problem, ws, options);
+        if (trace.errorAfter > trace.errorBefore) return 'rises';
+      }
+      return 'never';
     },
   },
   'first-sweep': {

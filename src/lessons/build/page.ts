@@ -104,7 +104,44 @@ ${siteFooter()}
 `;
 }
 
-export function indexPage(all: CompiledLesson[]): string {
+/** The teachers' page: the class plan, in the lessons' layout, linked from the index (not numbered). */
+export function teacherPage(page: CompiledLesson, all: CompiledLesson[]): string {
+  const toc = page.headings.filter((h) => h.level === 2)
+    .map((h) => `<li><a href="#${escapeHtml(h.id)}">${escapeHtml(h.text)}</a></li>`).join('\n');
+  const first = all[0];
+  return `${head(`${page.title} · ${SITE_TITLE}`, page.summary)}
+<body class="lesson-page teacher-page" data-lesson="teacher" data-exercises="${jsonAttribute(page.exercises.map((e) => e.id))}">
+${siteHeader('lesson')}
+<div class="layout">
+<nav class="toc" aria-label="On this page">
+<details class="toc-details" open><summary>On this page</summary>
+<ol>
+${toc}
+</ol>
+</details>
+</nav>
+<main id="content" class="lesson-main">
+<article class="lesson">
+<header class="lesson-header">
+<p class="lesson-number">For teachers</p>
+<h1>${escapeHtml(page.title)}</h1>
+<p class="lesson-summary">${escapeHtml(page.summary)}</p>
+</header>
+${page.html}
+</article>
+<nav class="pager" aria-label="The lessons">
+<a class="pager-prev" href="./index.html"><span class="pager-dir">All lessons</span> <span class="pager-title">Index</span></a>
+${first ? `<a class="pager-next" href="./${first.slug}.html"><span class="pager-dir">Start</span> <span class="pager-title">1. ${escapeHtml(first.title)}</span></a>` : ''}
+</nav>
+</main>
+</div>
+${siteFooter()}
+</body>
+</html>
+`;
+}
+
+export function indexPage(all: CompiledLesson[], teacher = false): string {
   const items = all.map((lesson, i) => `<li class="lesson-card">
 <h2><a href="./${lesson.slug}.html"><span class="lesson-card-number">${i + 1}.</span> ${escapeHtml(lesson.title)}</a></h2>
 <p>${escapeHtml(lesson.summary)}</p>
@@ -117,6 +154,7 @@ ${siteHeader('index')}
 <main id="content" class="index-main">
 <h1>${SITE_TITLE}</h1>
 <p class="index-intro">These lessons follow the lecture “Kinematics” slide by slide, in its order. Every formula is checked against the project’s kinematics core, and every figure is live: drag it, step it, break it. Where a slide compresses a formula so that it only holds under a condition, or gets it wrong, the lesson says so and shows the general form. Start at lesson 1, or jump to any lesson.</p>
+${teacher ? '<p class="index-teacher"><a href="./teacher.html">For teachers: a 50-minute class through the lecture with the playground</a>, one link per slide, with tips, what each widget shows and the mistakes students make.</p>' : ''}
 <ol class="lesson-list">
 ${items}
 </ol>

@@ -6,16 +6,25 @@ import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, writeFileSync
 import { join } from 'node:path';
 import { compileLesson, type CompiledLesson } from './lesson';
 import { chainLibrary } from './chains';
-import { indexPage, lessonPage } from './page';
+import { indexPage, lessonPage, teacherPage } from './page';
 
 export const LESSONS_DIR = 'lessons';
 export const OUTPUT_DIR = 'learn';
+/** The teachers' page (a class plan with the playground), lessons/teacher.md → learn/teacher.html: not a numbered lesson. */
+export const TEACHER_FILE = 'teacher.md';
 
-/** The lesson files, by name (lessons/*.md except README.md). */
+/** The lesson files, by name (lessons/*.md except README.md and the teachers' page). */
 export function lessonFiles(root: string): string[] {
   const dir = join(root, LESSONS_DIR);
   if (!existsSync(dir)) return [];
-  return readdirSync(dir).filter((f) => f.endsWith('.md') && f.toLowerCase() !== 'readme.md').sort();
+  return readdirSync(dir).filter((f) => f.endsWith('.md') && f.toLowerCase() !== 'readme.md' && f !== TEACHER_FILE).sort();
+}
+
+/** The teachers' page, compiled like a lesson (same Markdown, callouts and checks), or null if there is none. */
+export function compileTeacher(root: string): CompiledLesson | null {
+  const path = join(root, LESSONS_DIR, TEACHER_FILE);
+  if (!existsSync(path)) return null;
+  return compileLesson(`${LESSONS_DIR}/${TEACHER_FILE}`, readFileSync(path, 'utf8'), chainLibrary(root));
 }
 
 /** Compiles every lesson, sorted by their front matter's order. Throws the first error, with file and line. */
@@ -34,11 +43,12 @@ export function compileAll(root: string): CompiledLesson[] {
   return lessons;
 }
 
-/** The pages, by file name in learn/. */
-export function renderSite(lessons: CompiledLesson[]): Map<string, string> {
+/** The pages, by file name in learn/ (the teachers' page, when given, as teacher.html, linked from the index). */
+export function renderSite(lessons: CompiledLesson[], teacher: CompiledLesson | null = null): Map<string, string> {
   const pages = new Map<string, string>();
-  pages.set('index.html', indexPage(lessons));
+  pages.set('index.html', indexPage(lessons, teacher !== null));
   lessons.forEach((l, i) => pages.set(`${l.slug}.html`, lessonPage(l, i, lessons)));
+  if (teacher) pages.set('teacher.html', teacherPage(teacher, lessons));
   return pages;
 }
 

@@ -28,6 +28,11 @@ const LOADERS: Record<string, Loader> = {
   'ik-loop': () => import('../widgets/ikLoop'),
   inverses: () => import('../widgets/inverses'),
   perf: () => import('../widgets/perf'),
+  'cosine-triangle': () => import('../widgets/cosineTriangle'),
+  'resolved-rate': () => import('../widgets/resolvedRate'),
+  'error-landscape': () => import('../widgets/errorLandscape'),
+  'null-space': () => import('../widgets/nullSpace'),
+  'code-lab': () => import('../widgets/codeLab'),
 };
 
 const mounted = new Map<HTMLElement, Promise<WidgetHandle | null>>();

@@ -11,6 +11,7 @@ import { View2D, type Vec2 } from './view2d';
 import { twoLinkIK, slideTheta1, slideTheta2, workspaceAnnulus, createTwoLinkSolution, type TwoLinkAngles } from '../../core/ik/analytic';
 import { Skeleton } from '../../core/chain/skeleton';
 import { twoLinkChain } from './chainBuilders';
+import { ELBOW_WORDS, twoLinkSolutionCount } from '../model/twoLink';
 
 export const mount: MountWidget = ({ mount: el, config, setState, setLive }) => {
   let l1 = cfgNumber(config, 'l1', 1);
@@ -36,7 +37,7 @@ export const mount: MountWidget = ({ mount: el, config, setState, setLive }) => 
   el.append(
     view.svg,
     h('ul', { class: 'legend' },
-      legendItem('var(--c1)', 'elbow +1 (θ2 ≥ 0)', ''), legendItem('var(--c3)', 'elbow −1 (θ2 ≤ 0)', '6 3'),
+      legendItem('var(--c1)', `elbow +1: ${ELBOW_WORDS.ccw}`, ''), legendItem('var(--c3)', `elbow −1: ${ELBOW_WORDS.cw}`, '6 3'),
       legendItem('var(--bad)', 'the slide’s formulas, literally', '2 3')),
     status,
     slider({ label: 'l1 (m)', min: 0.3, max: 1.3, step: 0.01, value: l1, format: (x) => fmt(x, 2), onInput: (x) => { l1 = x; sk = new Skeleton(twoLinkChain(l1, l2)); update(); } }).root,
@@ -78,8 +79,14 @@ export const mount: MountWidget = ({ mount: el, config, setState, setLive }) => 
     drawArm(solution.elbowNegative, 'var(--c3)', '6 3');
     drawArm(solution.elbowPositive, 'var(--c1)', '');
     const r = solution.distance;
+    // how many solutions (../model/twoLink.ts), within the 5 mm a keyboard step can land on
+    const count = twoLinkSolutionCount(l1, l2, r, 0.005 / (l1 + l2));
     status.textContent = solution.reachable
-      ? `r = ${fmt(r, 3)} m is inside the annulus ${fmt(inner, 2)} ≤ r ≤ ${fmt(outer, 2)}: two solutions${r > outer - 1e-6 || r < inner + 1e-6 ? ' (on the edge: the two coincide)' : ''}.`
+      ? count === Infinity
+        ? `r = ${fmt(r, 3)} m: the target is on the shoulder and l1 = l2, so the folded arm reaches it whatever θ1 is: infinitely many solutions (the two drawn are two of them).`
+        : count === 1
+          ? `r = ${fmt(r, 3)} m is on the ${r > (inner + outer) / 2 ? 'outer' : 'inner'} circle of the annulus ${fmt(inner, 2)} ≤ r ≤ ${fmt(outer, 2)}: one solution, the arm ${r > (inner + outer) / 2 ? 'straight' : 'folded'} (the two drawn coincide).`
+          : `r = ${fmt(r, 3)} m is inside the annulus ${fmt(inner, 2)} ≤ r ≤ ${fmt(outer, 2)}: two solutions.`
       : `r = ${fmt(r, 3)} m is ${solution.clamped === 'outside' ? 'beyond the outer circle' : 'inside the hole'}: out of reach. Both “solutions” are the nearest reachable pose; the slide’s acos has no answer (its argument leaves [−1, 1]).`;
     status.className = solution.reachable ? 'widget-note' : 'widget-note bad';
 
