@@ -8,7 +8,13 @@ import { svd, type SvdWorkspace } from '../../math/linalg';
 import type { JacobianWorkspace } from '../jacobianCommon';
 import type { SolverOptions } from '../types';
 
-/** Singular values at or below this fraction of σ_max are skipped (their 1/σ is meaningless). */
+/**
+ * Singular values at or below this fraction of σ_max, or below this many metres per radian, are
+ * skipped (their 1/σ is meaningless): J's entries carry rounding errors of about 1e-16 of the
+ * chain's size, so where every column is small (the effector near every axis) a direction made of
+ * rounding alone can be above 1e-12 σ_max, and its term, clamped to γᵢ ≈ γ_max, turned a joint that
+ * cannot move the effector by up to γ_max (Buss's code skips σ below an absolute 1e-10).
+ */
 const SIGMA_FLOOR = 1e-12;
 
 export interface SdlsWorkspace extends JacobianWorkspace {
@@ -49,7 +55,7 @@ export function lectureSdls(ws: SdlsWorkspace, options: SolverOptions): void {
     rhoAngle[j] = o;
   }
   dq.fill(0);
-  const floor = SIGMA_FLOOR * (r > 0 ? sigma[0] : 0);
+  const floor = SIGMA_FLOOR * Math.max(r > 0 ? sigma[0] : 0, 1);
   for (let i = 0; i < r; i++) {
     const s = sigma[i];
     if (!(s > floor)) continue;
