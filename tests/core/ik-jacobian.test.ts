@@ -738,7 +738,7 @@ describe('selectively damped least squares', () => {
     const ratio = (N: number, M: number) => (M > N ? N / M : 1);
     let dq = new Array<number>(n).fill(0);
     sigma.forEach((s, i) => {
-      if (!(s > 1e-12 * sigma[0])) return;
+      if (!(s > 1e-12 * Math.max(sigma[0], 1))) return; // (σ below 1e-12 m/rad is rounding: sdls.ts)
       const N = [0, 0], M = [0, 0];
       let alpha = 0, share = 0;
       for (let l = 0; l < blocks; l++) {
