@@ -657,3 +657,221 @@ describe('lessons 6 and 8: what the lecture variant does, and what a layer chang
     }
   });
 });
+
+// ──────────── the second edition's widgets and claims (lessons 5, 8, 9, 10; issue 16) ────────────
+
+describe('lesson 5: learning the inverse averages the two elbows', () => {
+  it('for l1 = 1, l2 = 0.7 and the target (1.1, 0.9) the average of the two solutions is a straight arm that misses by 0.28 m', () => {
+    const sol = twoLinkIK(1, 0.7, 1.1, 0.9);
+    expect((sol.elbowPositive.theta2 * 180) / Math.PI).toBeCloseTo(67.8, 1);
+    expect((sol.elbowNegative.theta2 * 180) / Math.PI).toBeCloseTo(-67.8, 1);
+    const mean = [(sol.elbowPositive.theta1 + sol.elbowNegative.theta1) / 2, (sol.elbowPositive.theta2 + sol.elbowNegative.theta2) / 2];
+    expect(Math.abs(mean[1])).toBeLessThan(1e-12); // straight
+    const p = twoLinkFK(1, 0.7, mean[0], mean[1]);
+    expect(Math.hypot(p.x - 1.1, p.y - 0.9)).toBeCloseTo(0.28, 2);
+  });
+});
+
+describe('lesson 8: the error landscape of the two-link arm, and the solvers’ paths on it', async () => {
+  const { criticalPoints, solverPath, pathStretch, squaredError, hessianEigenvalues } = await import('../../src/lessons/model/landscape');
+  const arm = () => new Skeleton(loadChain('planar2'));
+
+  it('two minima (E = 0, one per bend), the straight arm pointing at the target a saddle (lowest along each axis, falling along a fold), one maximum', () => {
+    const sk = arm(), t = [1.5, 0.5, 0];
+    const points = criticalPoints(sk, 1, 1, t);
+    const minima = points.filter((c) => c.kind === 'minimum');
+    expect(minima).toHaveLength(2);
+    for (const m of minima) expect(m.error).toBeLessThan(1e-20);
+    expect(minima.map((m) => Math.sign(m.theta[1])).sort()).toEqual([-1, 1]);
+    expect(points.filter((c) => c.kind === 'saddle')).toHaveLength(3);
+    expect(points.filter((c) => c.kind === 'maximum')).toHaveLength(1);
+    const phi = Math.atan2(0.5, 1.5);
+    const saddle = points.find((c) => c.kind === 'saddle' && Math.abs(c.theta[1]) < 1e-12)!;
+    expect(saddle.theta[0]).toBeCloseTo(phi, 12);
+    // the gradient is zero there: E at ±h along each axis is symmetric to first order
+    const E = (a: number, b: number) => squaredError(sk, [phi + a, b], t);
+    expect(Math.abs(E(1e-6, 0) - E(-1e-6, 0))).toBeLessThan(1e-12);
+    expect(Math.abs(E(0, 1e-6) - E(0, -1e-6))).toBeLessThan(1e-12);
+    for (const h of [0.01, -0.01]) {
+      expect(E(h, 0)).toBeGreaterThan(E(0, 0)); // along θ1: the lowest point
+      expect(E(0, h)).toBeGreaterThan(E(0, 0)); // along θ2 too (which is why CCD, one axis at a time, stays)
+    }
+    const [lo, hi] = hessianEigenvalues(sk, [phi, 0], t);
+    expect(lo).toBeLessThan(0);
+    expect(hi).toBeGreaterThan(0);
+    // the way down is a fold: θ2 one way, θ1 the other
+    const folds = [0.2, 0.5, 1, 2].map((k) => E(-0.01 * k, 0.01));
+    expect(Math.min(...folds)).toBeLessThan(E(0, 0));
+  });
+
+  it('from the widget’s start: CCD’s path is a staircase, the transpose zig-zags (path over 1.5× the straight line), DLS goes nearly straight (within 5 %)', () => {
+    const sk = arm(), t = [1.5, 0.5, 0], start: [number, number] = [-0.8, 2.4];
+    const ccd = solverPath(sk, 'ccd', start, t, 20);
+    for (let k = 1; k < ccd.length; k++) expect(ccd[k][0] === ccd[k - 1][0] || ccd[k][1] === ccd[k - 1][1]).toBe(true);
+    expect(ccd.slice(1).some((p, k) => p[0] !== ccd[k][0])).toBe(true);
+    expect(ccd.slice(1).some((p, k) => p[1] !== ccd[k][1])).toBe(true);
+    const until = (path: [number, number][]) => path.slice(0, path.findIndex((p) => squaredError(sk, p, t) < 1e-6) + 1);
+    const transpose = until(solverPath(sk, 'jacobian-transpose', start, t, 100));
+    const dls = until(solverPath(sk, 'dls', start, t, 20));
+    expect(transpose.length).toBeGreaterThan(1);
+    expect(dls.length).toBeGreaterThan(1);
+    const tr = pathStretch(transpose), d = pathStretch(dls);
+    expect(tr.length / tr.chord).toBeGreaterThan(1.5);
+    expect(d.length / d.chord).toBeLessThan(1.05);
+    // and they end in the same minimum (bent counter-clockwise)
+    expect(transpose[transpose.length - 1][1]).toBeGreaterThan(0);
+    expect(dls[dls.length - 1][1]).toBeGreaterThan(0);
+  });
+
+  it('on the saddle none of the three moves; nudged along θ1 all three leave it, along θ2 CCD is back on it after one sweep (lesson 9)', () => {
+    const sk = arm(), t = [1.5, 0, 0];
+    for (const s of ['ccd', 'jacobian-transpose', 'dls'] as const) {
+      for (const p of solverPath(sk, s, [0, 0], t, 20)) expect(p).toEqual([0, 0]);
+      const along1 = solverPath(sk, s, [0.05, 0], t, 20);
+      expect(squaredError(sk, along1[along1.length - 1], t), s).toBeLessThan(1e-6);
+    }
+    const ccd = solverPath(sk, 'ccd', [0, 0.05], t, 20);
+    expect(Math.hypot(...ccd[2])).toBeLessThan(1e-12); // after the first sweep's two updates: (0, 0)
+    expect(Math.sqrt(squaredError(sk, ccd[ccd.length - 1], t))).toBeCloseTo(0.5, 12);
+    const tr = solverPath(sk, 'jacobian-transpose', [0, 0.05], t, 20), dls = solverPath(sk, 'dls', [0, 0.05], t, 20);
+    expect(Math.sqrt(squaredError(sk, tr[tr.length - 1], t))).toBeLessThan(0.01);
+    expect(Math.sqrt(squaredError(sk, dls[dls.length - 1], t))).toBeLessThan(1e-6);
+  });
+});
+
+describe('lesson 8: the null space, N = I − J†J', async () => {
+  const { nullSpaceProjector, planarJacobian, applySquare, selfMotion, selfMotionStep, limitCost, limitDescent } = await import('../../src/lessons/model/nullSpace');
+
+  it('J N = 0, N² = N, Nᵀ = N, and its trace (the null space’s dimension) is n − m, at random poses of planar3 and planar4', () => {
+    fc.assert(fc.property(fc.array(angle, { minLength: 4, maxLength: 4 }), (q) => {
+      for (const name of ['planar3', 'planar4']) {
+        const sk = new Skeleton(loadChain(name));
+        sk.setQ(q.slice(0, sk.dof));
+        const n = sk.dof, J = planarJacobian(sk), N = nullSpaceProjector(J, 2, n);
+        const sigma = svdOf(J, 2, n).sigma;
+        if (sigma[1] < 1e-6 * sigma[0]) continue; // a singular pose: rank 1, another dimension
+        let trace = 0;
+        for (let i = 0; i < n; i++) {
+          trace += N[i * n + i];
+          for (let j = 0; j < n; j++) {
+            expect(Math.abs(N[i * n + j] - N[j * n + i])).toBeLessThan(1e-12);
+            let nn = 0;
+            for (let k = 0; k < n; k++) nn += N[i * n + k] * N[k * n + j];
+            expect(Math.abs(nn - N[i * n + j])).toBeLessThan(1e-12);
+          }
+        }
+        expect(trace).toBeCloseTo(n - 2, 10);
+        for (let c = 0; c < n; c++) {
+          const col = Float64Array.from({ length: n }, (_, i) => N[i * n + c]);
+          expect(vectorNorm(mulJ(new Float64Array(2), J, col, 2, n))).toBeLessThan(1e-12);
+        }
+      }
+    }), { numRuns: 100 });
+  });
+
+  it('the slider’s self-motion keeps the tip within 1e-9 m over ±3 for every z; the secondary goal lowers H from 1.71 to 0.54 and stops where N∇H = 0', () => {
+    const sk = new Skeleton(loadChain('planar3'));
+    const q0 = [0.6, 1.8, -1.8];
+    sk.setQ(q0);
+    const p0 = [sk.effectorFrame[12], sk.effectorFrame[13]];
+    for (const z of [[1, 0, 0], [0, 1, 0], [0, 0, 1]]) for (const s of [-3, 3]) {
+      const path = selfMotion(sk, q0, z, s);
+      let moved = 0;
+      for (const q of path) { sk.setQ(q); moved = Math.max(moved, Math.hypot(sk.effectorFrame[12] - p0[0], sk.effectorFrame[13] - p0[1])); }
+      expect(moved).toBeLessThan(1e-9);
+      expect(Math.max(...Array.from(path[path.length - 1], (x, v) => Math.abs(x - q0[v])))).toBeGreaterThan(0.3); // the joints did move
+    }
+    const limits = [[-2, 2], [-2, 2], [-2, 2]] as const;
+    sk.setQ(q0);
+    expect(limitCost(sk.q, limits)).toBeCloseTo(1.71, 2);
+    let step = Infinity, k = 0, drift = 0;
+    for (; k < 600 && step >= 1e-3; k++) {
+      step = selfMotionStep(sk, [p0[0], p0[1]], (q) => limitDescent(q, limits), 0.1);
+      drift = Math.max(drift, Math.hypot(sk.effectorFrame[12] - p0[0], sk.effectorFrame[13] - p0[1]));
+    }
+    expect(k).toBeLessThan(600);
+    expect(limitCost(sk.q, limits)).toBeCloseTo(0.54, 2);
+    expect(drift).toBeLessThan(1e-6);
+    const Ng = applySquare(nullSpaceProjector(planarJacobian(sk), 2, 3), limitDescent(sk.q, limits), 3);
+    expect(vectorNorm(Ng)).toBeLessThan(1e-3);
+  });
+});
+
+describe('lesson 9: what the layers change (the second edition’s numbers)', () => {
+  function run(chain: string, q: number[], target: number[], solver: import('../../src/core/ik/types').Solver, partial: Partial<Parameters<typeof withDefaults>[0]>, n: number) {
+    const sk = new Skeleton(loadChain(chain));
+    sk.setQ(q);
+    const problem = makeProblem(sk, [{ position: [target[0], target[1], target[2] ?? 0] }]);
+    const options = withDefaults(partial);
+    const ws = solver.createWorkspace(problem, options);
+    const errors = [Math.hypot(sk.effectorFrame[12] - target[0], sk.effectorFrame[13] - target[1])];
+    for (let i = 0; i < n; i++) { solver.step(problem, ws, options); errors.push(Math.hypot(sk.effectorFrame[12] - target[0], sk.effectorFrame[13] - target[1])); }
+    const converged = errors.findIndex((e) => e <= 1e-3);
+    return { errors, converged: converged < 0 ? Infinity : converged };
+  }
+
+  it('the line search: the pseudo-inverse’s error no longer grows from 1.60 m to 3.08 m, and it gets there in 4 iterations instead of 9', async () => {
+    const { pseudoInverseSolver } = await import('../../src/core/ik/pseudoInverse');
+    const q = [0, 0.02, 0.02, 0.02], t = [1.5, 1.0];
+    const lecture = run('planar4', q, t, pseudoInverseSolver, {}, 30);
+    expect(lecture.errors[0]).toBeCloseTo(1.60, 2);
+    expect(Math.max(...lecture.errors)).toBeCloseTo(3.08, 2);
+    expect(lecture.converged).toBe(9);
+    const searched = run('planar4', q, t, pseudoInverseSolver, { lineSearch: true }, 30);
+    for (let i = 1; i < searched.errors.length; i++) expect(searched.errors[i]).toBeLessThanOrEqual(searched.errors[i - 1]);
+    expect(searched.converged).toBe(4);
+  });
+
+  it('beyond reach (100 random targets 5–50 % beyond planar10, from 0.1 rad each): the transpose 91, the pseudo-inverse 92, DLS 100 short after 100 iterations; none with the Newton stretch', async () => {
+    const { pseudoInverseSolver } = await import('../../src/core/ik/pseudoInverse');
+    const { dlsSolver } = await import('../../src/core/ik/dls');
+    const { mulberry32 } = await import('../../src/core/ik/solve');
+    const random = mulberry32(2024);
+    const targets = Array.from({ length: 100 }, () => { const a = 2 * Math.PI * random(), r = 3 * (1.05 + 0.45 * random()); return [r * Math.cos(a), r * Math.sin(a)]; });
+    const short = (solver: import('../../src/core/ik/types').Solver, partial: Partial<Parameters<typeof withDefaults>[0]>) =>
+      targets.filter((t) => run('planar10', new Array(10).fill(0.1), t, solver, partial, 100).errors[100] - (Math.hypot(t[0], t[1]) - 3) > 1e-3).length;
+    expect([short(jacobianTransposeSolver, {}), short(pseudoInverseSolver, {}), short(dlsSolver, {})]).toEqual([91, 92, 100]);
+    expect([short(jacobianTransposeSolver, { newtonStretch: true }), short(pseudoInverseSolver, { newtonStretch: true }), short(dlsSolver, { newtonStretch: true })]).toEqual([0, 0, 0]);
+  });
+
+  it('restarts: the lecture’s DLS on 40 random UR5 poses (position and orientation to 1e-5): 15 from the straight start, 35 with up to 20 restarts', async () => {
+    const { dlsSolver } = await import('../../src/core/ik/dls');
+    const { solve, mulberry32 } = await import('../../src/core/ik/solve');
+    const random = mulberry32(7);
+    const sk = new Skeleton(loadChain('ur5'));
+    const counts = [0, 0];
+    for (let k = 0; k < 40; k++) {
+      sk.setQ(Array.from({ length: sk.dof }, (_, v) => {
+        const lo = Number.isFinite(sk.lower[v]) ? sk.lower[v] : -Math.PI, hi = Number.isFinite(sk.upper[v]) ? sk.upper[v] : Math.PI;
+        return lo + (hi - lo) * random();
+      }));
+      const E = sk.effectorFrame;
+      const goal = { position: [E[12], E[13], E[14]], rotation: [E[0], E[4], E[8], E[1], E[5], E[9], E[2], E[6], E[10]] };
+      [0, 20].forEach((restarts, i) => {
+        const problem = makeProblem(new Skeleton(loadChain('ur5')), [goal]);
+        if (solve(problem, dlsSolver, { restarts, tolerance: 1e-5, orientationTolerance: 1e-5 }).status === 'converged') counts[i]++;
+      });
+    }
+    expect(counts).toEqual([15, 35]);
+  });
+});
+
+describe('lesson 10: obstacles switch the avoidance layer on, and the greedy CCD stalls where DLS bends round', () => {
+  it('planar10 from straight to (0.2, 1.6) past the playground’s default sphere (centre (1.36, 0.68), radius 0.48): DLS in 9 iterations; CCD stalls after 12 sweeps, 1.96 m short', async () => {
+    const { dlsSolver } = await import('../../src/core/ik/dls');
+    const { solve } = await import('../../src/core/ik/solve');
+    // the sphere the playground puts between this start and target (src/app/controller.ts defaultObstacles):
+    // the midpoint of the tip's start (3, 0) and the target, moved 15 % towards the root; radius min(0.16·reach, 0.6·gap)
+    const mid = [(3 + 0.2) / 2, (0 + 1.6) / 2], center: [number, number, number] = [0.85 * mid[0], 0.85 * mid[1], 0];
+    const gap = Math.min(Math.hypot(0.2 - center[0], 1.6 - center[1]), Math.hypot(3 - center[0], center[1]));
+    const radius = Math.max(0.02 * 3, Math.min(0.16 * 3, 0.6 * gap));
+    expect(center[0]).toBeCloseTo(1.36, 10);
+    expect(center[1]).toBeCloseTo(0.68, 10);
+    expect(radius).toBeCloseTo(0.48, 10);
+    const result = (solver: import('../../src/core/ik/types').Solver) => solve(makeProblem(new Skeleton(loadChain('planar10')), [{ position: [0.2, 1.6, 0] }], [{ center, radius }]), solver, { obstacleAvoidance: true });
+    const dls = result(dlsSolver), ccd = result(ccdSolver);
+    expect([dls.status, dls.iterations]).toEqual(['converged', 9]);
+    expect([ccd.status, ccd.iterations]).toEqual(['stalled', 12]);
+    expect(ccd.positionError).toBeCloseTo(1.96, 2);
+  });
+});

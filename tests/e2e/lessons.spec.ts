@@ -17,7 +17,7 @@ interface LessonInfo { slug: string; title: string; order: number; chainModes: s
 
 const LESSON_DIR = fileURLToPath(new URL('../../lessons/', import.meta.url));
 const LESSONS: LessonInfo[] = readdirSync(LESSON_DIR)
-  .filter((f) => f.endsWith('.md') && f.toLowerCase() !== 'readme.md')
+  .filter((f) => f.endsWith('.md') && f.toLowerCase() !== 'readme.md' && f !== 'teacher.md') // teacher.md: the teachers' page, not a lesson (lessons-teacher.spec.ts)
   .map((f) => {
     const text = readFileSync(join(LESSON_DIR, f), 'utf8');
     const field = (k: string) => new RegExp(`^${k}:\\s*(.*)$`, 'm').exec(text)?.[1].trim().replace(/^"(.*)"$/, '$1') ?? '';
@@ -68,6 +68,8 @@ async function poke(widget: Locator, type: string): Promise<void> {
     case 'ik2d': await click(/^step one (sweep|iteration)/i); break;
     case 'ik-loop': await click(/^next line/i); await click(/^next line/i); break;
     case 'race': { const s = widget.locator('input[type="range"]').first(); await s.focus(); await s.press('Home'); break; }
+    case 'error-landscape': { const s = widget.getByLabel('Iterations shown'); await s.focus(); await s.press('Home'); break; }
+    case 'code-lab': await widget.getByRole('button', { name: 'Run' }).click(); break;
     case 'perf': await click(/^measure/i); break;
     case 'chain': {
       const step = widget.getByRole('button', { name: /^step$/i });
@@ -143,7 +145,7 @@ async function checkExercise(section: Locator): Promise<void> {
 
 test.describe('lesson pages', () => {
   test('there are lessons, in order', () => {
-    expect(LESSONS.length).toBeGreaterThanOrEqual(9);
+    expect(LESSONS.length).toBeGreaterThanOrEqual(10);
     expect(LESSONS.map((l) => l.order)).toEqual([...LESSONS.map((l) => l.order)].sort((a, b) => a - b));
   });
 

@@ -327,6 +327,13 @@ export async function gradeTransposeStep(load: ChainLoader, call: LabCall): Prom
   return { passed: true, message: `Passed: on all ${cases.length} targets your transposeStep equals the core's lecture transpose, Δθ = αJᵀe with Buss’s α, to within 1e-9 (the largest difference: ${sci(worst)} rad).`, cases, shown: cases.length - 1 };
 }
 
+/** The graded targets of a lab, before any run: what the page lists under the editor. */
+export function labTargets(name: LabName): { label: string; target: number[]; chain: string }[] {
+  return name === 'ccd-angle'
+    ? CCD_LAB_TARGETS.map((c) => ({ label: c.label, target: [...c.target], chain: 'planar3' }))
+    : TRANSPOSE_LAB_CASES.map((c) => ({ label: c.label, target: [...c.target], chain: c.chain }));
+}
+
 export function gradeLab(name: LabName, load: ChainLoader, call: LabCall): Promise<LabResult> {
   return name === 'ccd-angle' ? gradeCcdAngle(load, call) : gradeTransposeStep(load, call);
 }

@@ -15,7 +15,7 @@ import { loadChain, loadSkeleton } from '../runtime/chains';
 import { View2D } from './view2d';
 import { chainExtent } from './chainControls';
 import { Sandbox } from '../runtime/sandbox';
-import { LABS, LAB_NAMES, LAB_TIME_LIMIT_MS, gradeLab, type LabName, type LabResult } from '../model/labs';
+import { LABS, LAB_NAMES, LAB_TIME_LIMIT_MS, gradeLab, labTargets, type LabName, type LabResult } from '../model/labs';
 import type { Skeleton } from '../../core/chain/skeleton';
 
 const STORAGE_PREFIX = 'kinematics-lessons/lab/';
@@ -122,6 +122,11 @@ export const mount: MountWidget = async ({ mount: el, config, setState }) => {
     }
   }
 
+  // before the first run: the targets it will be graded on
+  table.replaceChildren(
+    h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Target'), h('th', { scope: 'col' }, 'Where'), h('th', { scope: 'col' }, 'Result'))),
+    h('tbody', {}, ...labTargets(name).map((x, k) => h('tr', {}, h('td', {}, `${k + 1}. (${x.target.map((v) => v.toFixed(2)).join(', ')})`), h('td', {}, x.label), h('td', {}, 'not run yet')))),
+  );
   setState(`lab=${name};result=none;runs=0`);
   return { destroy() { sandbox?.stop(); el.replaceChildren(); } };
 };
