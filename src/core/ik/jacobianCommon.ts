@@ -297,17 +297,22 @@ export function wrappingAngles(sk: Skeleton): Uint8Array {
   return wraps;
 }
 
-/** θ ← θ ⊕ Δθ, wrapping the `wraps` angles by whole turns into their limits, then clamping everything to the limits. */
-export function applyStepWithinLimits(sk: Skeleton, dq: Float64Array, wraps: Uint8Array): void {
+/**
+ * θ ← θ ⊕ Δθ, wrapping the `wraps` angles by whole turns into their limits, then clamping everything
+ * to the limits. Returns how many angles were wrapped (for the trace's layers.wrapped).
+ */
+export function applyStepWithinLimits(sk: Skeleton, dq: Float64Array, wraps: Uint8Array): number {
   sk.applyDelta(dq, 1, false);
   const { q, lower, upper } = sk;
   const turn = 2 * Math.PI;
+  let wrapped = 0;
   for (let v = 0; v < sk.dof; v++) {
     if (!wraps[v]) continue;
-    if (q[v] > upper[v]) q[v] -= turn * Math.ceil((q[v] - upper[v]) / turn);
-    else if (q[v] < lower[v]) q[v] += turn * Math.ceil((lower[v] - q[v]) / turn);
+    if (q[v] > upper[v]) { q[v] -= turn * Math.ceil((q[v] - upper[v]) / turn); wrapped++; }
+    else if (q[v] < lower[v]) { q[v] += turn * Math.ceil((lower[v] - q[v]) / turn); wrapped++; }
   }
   sk.clampToLimits();
+  return wrapped;
 }
 
 /**
@@ -587,7 +592,7 @@ export function finishJacobianStep(
   const moves = scale !== 0 && !isZero(dq);
   if (moves) {
     for (let k = 1; ; k++) {
-      applyStepWithinLimits(sk, dq, ws.activeWraps);
+      layers.wrapped = applyStepWithinLimits(sk, dq, ws.activeWraps);
       sk.forward();
       merit(problem, ws);
       if (!tries || ((!options.lineSearch || ws.meritAfter < ws.meritBefore) && (check === null || check(problem, ws)))) { taken = true; break; }
@@ -615,6 +620,7 @@ export function finishJacobianStep(
   if (!taken) {
     // no retry helped: stay where we are (solve() then sees a stall)
     if (moves) layers.dropped = true;
+    layers.wrapped = 0;
     dq.fill(0);
     scale = 0;
     sk.forward();
@@ -820,10 +826,11 @@ function turnOutOfSaddle(problem: IkProblem, ws: JacobianWorkspace): boolean {
     let t = turn;
     for (let k = 0; k <= BACKTRACKS; k++, t *= 0.5) {
       for (let v = 0; v < n; v++) dq[v] = t * dir[v];
-      applyStepWithinLimits(sk, dq, ws.activeWraps);
+      const wrapped = applyStepWithinLimits(sk, dq, ws.activeWraps);
       sk.forward();
       merit(problem, ws);
       if (ws.meritAfter < saddleTurn[1]) {
+        ws.trace.layers!.wrapped = wrapped;
         ws.trace.jacobian.stepScale = 1;
         ws.trace.saddle = true;
         if (ws.newton !== null) ws.newton.taken = false; // Δθ is this turn, not a Newton step
