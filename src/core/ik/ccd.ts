@@ -68,7 +68,7 @@ import { leaveSaddleAfter } from './jacobianCommon';
 import { DEFAULT_OPTIONS, resetLayerTrace, type IkProblem, type Obstacle, type Solver, type SolverOptions, type StepTrace } from './types';
 import { lectureCcdSweep } from './lecture/ccd';
 import { extrapolate } from './layers/extrapolate';
-import { lectureStep } from './registry';
+import { lectureStepFor } from './registry';
 import { Direction, Update, createCcdWorkspace, ensureUpdates, hasOrientation, loadGoals, recordOrientation, type CcdWorkspace } from './ccdWorkspace';
 
 export { ccdUpdateCount, createCcdWorkspace, type CcdWorkspace } from './ccdWorkspace';
@@ -99,8 +99,8 @@ const COS = 17, SIN = 18, TRIG = 19;
  * later updates then read the effector from forward kinematics instead of the incremental rotation,
  * which agrees to rounding (about 1e-15), not bit for bit.
  */
-export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, options: SolverOptions, count: number, from = 0): StepTrace {
-  if (lectureStep('ccd', options)) return lectureCcdSweep(problem, workspace, options, count, from);
+export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, options: SolverOptions, count: number, from = 0, detail = true): StepTrace {
+  if (lectureStepFor('ccd', options, workspace.variantMemo)) return lectureCcdSweep(problem, workspace, options, count, from, detail);
   return enhancedCcdSweep(problem, workspace, options, count, from);
 }
 
@@ -1102,5 +1102,5 @@ export const ccdSolver: Solver = {
   name: 'ccd',
   options: ['damping', 'overshoot', 'ccdLookahead', 'lookaheadMaxVariables', 'ccdReverseSweep', 'ccdExtrapolate', 'limitWrap', 'saddleEscape', 'obstacleAvoidance'],
   createWorkspace: (problem) => createCcdWorkspace(problem),
-  step: (problem, workspace, options) => ccdPartialSweep(problem, workspace as CcdWorkspace, options, Infinity),
+  step: (problem, workspace, options, detail = true) => ccdPartialSweep(problem, workspace as CcdWorkspace, options, Infinity, 0, detail),
 };

@@ -6,6 +6,7 @@
 import { JointKind } from '../chain/skeleton';
 import type { SaddleScratch } from './jacobianCommon';
 import { createExtrapolation, type Extrapolation } from './layers/extrapolate';
+import { createVariantMemo, type VariantMemo } from './registry';
 import { createLayerTrace, type CcdSubstep, type IkProblem, type StepTrace } from './types';
 
 /** How one joint update moves: a turn about an axis, a slide along one, a screw, or a ball joint. */
@@ -23,6 +24,8 @@ export interface CcdWorkspace {
   updateVariable: Int32Array;
   updateKind: Uint8Array;
   updateDirection: Uint8Array;
+  /** per update, the first goal whose effector its joint moves (the sub-step records that goal's effector and target) */
+  updateGoal: Int32Array;
   /** one record per update, reused every sweep */
   substeps: CcdSubstep[];
   trace: StepTrace;
@@ -70,14 +73,18 @@ export interface CcdWorkspace {
   /** the lecture sweep's scratch for the update being made: its pivot o and unit world axis a (world, metres), */
   pivot: Float64Array;
   axis: Float64Array;
-  /** the change made (turn in radians, slide in metres), */
+  /** the change made (turn in radians, slide in metres, the turn's cosine and sine), */
   change: Float64Array;
   /** the rule's sums (C = Σ w r⊥·d⊥, S = Σ w a·(r × d), W = Σ w, A = Σ w a·(t − p)) */
   sums: { C: number; S: number; W: number; A: number };
+  /** an orientation goal's share of C, S and of the terms' size (see lecture/ccd.ts axisSums) */
+  axisSums: Float64Array;
   /** and four quaternions for a ball joint */
   quat: Float64Array;
   /** the extrapolation layer's buffers (./layers/extrapolate.ts) */
   extrapolation: Extrapolation;
+  /** whether the last options seen run the lecture sweep (registry.ts lectureStepFor) */
+  variantMemo: VariantMemo;
 }
 
 export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
@@ -96,6 +103,7 @@ export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
     updateVariable: new Int32Array(0),
     updateKind: new Uint8Array(0),
     updateDirection: new Uint8Array(0),
+    updateGoal: new Int32Array(0),
     substeps: [],
     trace: { solver: 'ccd', variant: 'lecture', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, substeps: [], saddle: false, layers: createLayerTrace() },
     saddle: { ws: null, skeleton: null },
@@ -122,10 +130,12 @@ export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
     carried: new Float64Array(12),
     pivot: new Float64Array(3),
     axis: new Float64Array(3),
-    change: new Float64Array(2),
+    change: new Float64Array(4),
     sums: { C: 0, S: 0, W: 0, A: 0 },
+    axisSums: new Float64Array(3),
     quat: new Float64Array(16),
     extrapolation: createExtrapolation(sk),
+    variantMemo: createVariantMemo(),
   };
   buildUpdates(problem, ws);
   return ws;
@@ -162,6 +172,7 @@ export function buildUpdates(problem: IkProblem, ws: CcdWorkspace): void {
   ws.updateVariable = Int32Array.from(variables);
   ws.updateKind = Uint8Array.from(kinds);
   ws.updateDirection = Uint8Array.from(directions);
+  ws.updateGoal = Int32Array.from(joints, (i) => Math.max(0, problem.goals.findIndex((g) => sk.moves[g.effector * nJ + i] === 1)));
   ws.substeps = Array.from({ length: n }, (_, u) => ({
     joint: joints[u], pivot: [0, 0, 0], effector: [0, 0, 0], target: [0, 0, 0], axis: [0, 0, 1],
     angle: 0, desired: 0, clampedByDamping: false, clampedByLimit: false, clampedByObstacle: false,

@@ -88,7 +88,7 @@
 import { choleskySolve, choleskySubstitute, jjt, mulJ, mulJt } from '../math/linalg';
 import { lectureDls } from './lecture/dls';
 import { lectureJacobianStep } from './lecture/jacobianStep';
-import { lectureStep } from './registry';
+import { lectureStepFor } from './registry';
 import {
   beginEnhancedStep,
   beginJacobianStep,
@@ -260,7 +260,7 @@ export const dlsSolver: Solver = {
   },
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as DlsWorkspace;
-    if (lectureStep('dls', options)) {
+    if (lectureStepFor('dls', options, ws.variantMemo)) {
       lectureJacobianStep(problem, ws, options, lectureDls);
       setManipulabilityFromGram(ws, ws.JJt, ws.spectrum!.work);
       return ws.trace;

@@ -35,6 +35,7 @@ import { analyticJacobian } from '../chain/jacobian';
 import { JointKind, type Skeleton } from '../chain/skeleton';
 import { choleskyFactor, jjt, manipulability, type SvdWorkspace } from '../math/linalg';
 import { orientationAngle, recordDistance, writeOrientationError } from './goals';
+import { createVariantMemo, type VariantMemo } from './registry';
 import { beyondReach, negativeCurvature, newtonStep, newtonStretchOf, retryNewton, type NewtonStretch } from './newtonStretch';
 import { createLayerTrace, resetLayerTrace, stepRadius, type IkProblem, type SolverName, type SolverOptions, type StepTrace } from './types';
 
@@ -113,6 +114,8 @@ export interface JacobianWorkspace {
   readonly trace: JacobianStepTrace;
   /** Newton steps for a target out of reach (./newtonStretch.ts): one position goal, no spherical joint on its path; else null */
   readonly newton: NewtonStretch | null;
+  /** whether the last options seen run the lecture step (registry.ts lectureStepFor) */
+  readonly variantMemo: VariantMemo;
 }
 
 export interface JacobianWorkspaceSpec {
@@ -234,6 +237,7 @@ export function createJacobianWorkspace(problem: IkProblem, solver: SolverName, 
     spectrum: lazy ? { gram: take(m * m), work: take(m * m), mu: take(m), fresh: false } : null,
     trace,
     newton: newtonStretchOf(problem),
+    variantMemo: createVariantMemo(),
   };
   jacobian.attach(ws);
   return ws;

@@ -29,7 +29,7 @@
 import { jjt } from '../math/linalg';
 import { lectureJacobianStep } from './lecture/jacobianStep';
 import { lectureTranspose } from './lecture/transpose';
-import { lectureStep } from './registry';
+import { lectureStepFor } from './registry';
 import {
   beginEnhancedStep,
   beginJacobianStep,
@@ -55,7 +55,7 @@ export const jacobianTransposeSolver: Solver = {
   },
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as JacobianWorkspace;
-    if (lectureStep('jacobian-transpose', options)) {
+    if (lectureStepFor('jacobian-transpose', options, ws.variantMemo)) {
       lectureJacobianStep(problem, ws, options, lectureTranspose);
       setManipulabilityFromGram(ws, jjt(ws.JJt, ws.J, ws.m, ws.n), ws.factor);
       return ws.trace;

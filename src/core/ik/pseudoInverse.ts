@@ -34,7 +34,7 @@
 import { pseudoInverseApplyIn, svd, type SvdWorkspace } from '../math/linalg';
 import { lectureJacobianStep } from './lecture/jacobianStep';
 import { lecturePseudoInverse } from './lecture/pseudoInverse';
-import { lectureStep } from './registry';
+import { lectureStepFor } from './registry';
 import {
   beginEnhancedStep,
   beginJacobianStep,
@@ -65,7 +65,7 @@ export const pseudoInverseSolver: Solver = {
   },
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as JacobianWorkspace;
-    if (lectureStep('pseudo-inverse', options)) {
+    if (lectureStepFor('pseudo-inverse', options, ws.variantMemo)) {
       lectureJacobianStep(problem, ws, options, lecturePseudoInverse);
       if (ws.errorNorm === 0) svd(ws.J, ws.m, ws.n, ws.svd as SvdWorkspace); // (no step: the trace's σ still)
       setManipulabilityFromSigma(ws, ws.sigma as Float64Array);

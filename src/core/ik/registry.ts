@@ -288,6 +288,25 @@ export function lectureStep(solver: SolverName, options: SolverOptions): boolean
 }
 
 /**
+ * lectureStep remembered for the last options object a workspace saw (`memo`): a step checks one
+ * pointer instead of every layer. Options objects are not changed in place once made (withDefaults
+ * makes a new one; so do the page and the command line).
+ */
+export interface VariantMemo { options: SolverOptions | null; lecture: boolean }
+
+export function createVariantMemo(): VariantMemo {
+  return { options: null, lecture: true };
+}
+
+export function lectureStepFor(solver: SolverName, options: SolverOptions, memo: VariantMemo): boolean {
+  if (memo.options !== options) {
+    memo.options = options;
+    memo.lecture = lectureStep(solver, options);
+  }
+  return memo.lecture;
+}
+
+/**
  * What the page calls the options' variant: the preset's name when every layer of the solver and
  * every method parameter the preset sets has the preset's value, else 'custom'.
  */

@@ -51,7 +51,7 @@
 import { svd, type SvdWorkspace } from '../math/linalg';
 import { lectureSdls, type SdlsWorkspace } from './lecture/sdls';
 import { lectureJacobianStep } from './lecture/jacobianStep';
-import { lectureStep } from './registry';
+import { lectureStepFor } from './registry';
 import {
   beginEnhancedStep,
   beginJacobianStep,
@@ -77,7 +77,7 @@ export const sdlsSolver: Solver = {
   },
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {
     const ws = workspace as SdlsWorkspace;
-    if (lectureStep('sdls', options)) {
+    if (lectureStepFor('sdls', options, ws.variantMemo)) {
       lectureJacobianStep(problem, ws, options, sdlsDelta);
       if (ws.errorNorm === 0) svd(ws.J, ws.m, ws.n, ws.svd as SvdWorkspace); // (no step: the trace's σ still)
       setManipulabilityFromSigma(ws, ws.sigma as Float64Array);

@@ -118,7 +118,7 @@ function runOnce(problem: IkProblem, solver: Solver, options: SolverOptions, wor
   if (isConverged(problem, options, positionError, orientationError, pose)) status = 'converged';
   else {
     while (iterations < options.maxIterations) {
-      const trace = solver.step(problem, workspace, options);
+      const trace = solver.step(problem, workspace, options, hooks.onStep !== undefined);
       iterations++;
       hooks.onStep?.(trace, iterations);
       positionError = trace.errorAfter;

@@ -286,7 +286,11 @@ export interface Solver {
   readonly options: readonly (keyof SolverOptions)[];
   createWorkspace(problem: IkProblem, options: SolverOptions): unknown;
   /** Advances problem.skeleton.q by one iteration (calls skeleton.forward()); limits hold afterwards. */
-  step(problem: IkProblem, workspace: unknown, options: SolverOptions): StepTrace;
+  /**
+   * `detail: false` (solve() without an onStep hook: nobody reads the traces) lets a solver skip the
+   * trace's per-joint records (CCD's sub-steps); the errors are always there.
+   */
+  step(problem: IkProblem, workspace: unknown, options: SolverOptions, detail?: boolean): StepTrace;
 }
 
 export type SolveStatus = 'converged' | 'stalled' | 'max-iterations' | 'unreachable';

@@ -38,22 +38,23 @@ import { resetLayerTrace, type IkProblem, type SolverOptions, type StepTrace } f
 
 /**
  * The joint updates `from … count − 1` of one sweep (all of them: one iteration), then forward
- * kinematics. The trace's sub-steps are those updates.
+ * kinematics. The trace's sub-steps are those updates (their pivots, vectors and axes only with
+ * `detail`: solve() leaves them out when nobody reads the traces).
  */
-export function lectureCcdSweep(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions, count = Infinity, from = 0): StepTrace {
+export function lectureCcdSweep(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions, count = Infinity, from = 0, detail = true): StepTrace {
   const sk = problem.skeleton;
   ensureUpdates(problem, ws);
   if (sk.clampToLimits()) sk.forward(); // limits hold before the sweep (q may have been set by hand)
   const end = Math.max(0, Math.min(count, ws.updateCount));
   const start = Math.max(0, Math.min(from, end));
   const trace = ws.trace;
+  if (trace.variant !== 'lecture') resetLayerTrace(trace.layers!); // (no layer acts here: the record stays empty)
   trace.variant = 'lecture';
   trace.saddle = false;
-  resetLayerTrace(trace.layers!);
   recordDistance(problem, trace, false);
   ws.orientation = hasOrientation(problem);
   loadGoals(problem, ws); // each goal's effector p (and axes), kept up to date through the sweep
-  for (let u = start; u < end; u++) updateJoint(problem, ws, options, u);
+  for (let u = start; u < end; u++) updateJoint(problem, ws, options, u, detail);
   sk.forward();
   recordDistance(problem, trace, true);
   recordOrientation(problem, trace);
@@ -62,7 +63,7 @@ export function lectureCcdSweep(problem: IkProblem, ws: CcdWorkspace, options: S
 }
 
 /** One joint update u of the sweep: the rule's change, overshoot, damping, limits; then the effectors follow. */
-function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions, u: number): void {
+function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions, u: number, detail: boolean): void {
   const sk = problem.skeleton, q = sk.q;
   const i = ws.updateJoint[u], v = ws.updateVariable[u], kind = ws.updateKind[u];
   const F = sk.jointFrame, f = 16 * i;
@@ -77,8 +78,8 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
   for (let r = 0; r < 3; r++) a[r] = F[f + r] * local[3 * i] + F[f + 4 + r] * local[3 * i + 1] + F[f + 8 + r] * local[3 * i + 2];
 
   const rec = ws.substeps[u];
-  const g = firstGoalMoved(problem, i);
-  for (let r = 0; r < 3; r++) { rec.pivot[r] = o[r]; rec.effector[r] = ws.effector[3 * g + r]; rec.target[r] = problem.goals[g].position[r]; }
+  const g = ws.updateGoal[u];
+  if (detail) for (let r = 0; r < 3; r++) { rec.pivot[r] = o[r]; rec.effector[r] = ws.effector[3 * g + r]; rec.target[r] = problem.goals[g].position[r]; }
   rec.clampedByDamping = false; rec.clampedByLimit = false; rec.clampedByObstacle = false;
 
   if (kind === Update.Ball) { ballUpdate(problem, ws, options, i, u); return; }
@@ -99,31 +100,29 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
   q[v] = after;
   rec.desired = desired;
   rec.angle = after - before;
-  for (let r = 0; r < 3; r++) rec.axis[r] = a[r];
-  // the effectors (and their axes) move with the change actually made
+  if (detail) for (let r = 0; r < 3; r++) rec.axis[r] = a[r];
+  // the effectors (and their axes) move with the change actually made; when that is the rule's turn
+  // itself, its cosine and sine are C/√(C² + S²) and S/√(C² + S²), and need no trigonometry
   change[0] = kind === Update.Slide ? 0 : after - before; // turn, radians
   change[1] = kind === Update.Slide ? after - before : kind === Update.Screw ? sk.pitch[i] * (after - before) : 0; // slide, metres
+  const h = Math.sqrt(s.C * s.C + s.S * s.S);
+  const exact = kind === Update.Hinge && delta === desired && after === before + delta && h > 0;
+  change[2] = exact ? s.C / h : Math.cos(change[0]);
+  change[3] = exact ? s.S / h : Math.sin(change[0]);
   moveGoals(problem, ws, i);
-}
-
-/** The first goal whose effector joint i moves (for the sub-step's record). */
-function firstGoalMoved(problem: IkProblem, i: number): number {
-  const sk = problem.skeleton;
-  for (let g = 0; g < problem.goals.length; g++) if (sk.moves[problem.goals[g].effector * sk.jointCount + i]) return g;
-  return 0;
 }
 
 /**
  * ws.sums ← the rule's sums for joint i about pivot ws.pivot and unit axis ws.axis, over the goals it
  * moves (weights w): C = Σ w r⊥·d⊥, S = Σ w a·(r × d), W = Σ w, A = Σ w a·(t − p); an orientation
  * goal adds its effector's axes u_c, to be turned onto the goal's axes g_c, to C and S.
- * A joint whose r⊥ or d⊥ is zero does not turn: C and S below the rounding of their terms (√(C² + S²)
- * = |r⊥||d⊥| ≤ 1e-12 Σ w|r||d|) are set to 0, else atan2 would turn by an angle made of rounding
+ * A joint whose r⊥ or d⊥ is zero does not turn: C and S below the rounding of their terms (C² + S²
+ * = |r⊥|²|d⊥|² ≤ 1e-24 Σ (w|r||d|)²) are set to 0, else atan2 would turn by an angle made of rounding
  * errors (an effector on a wrist's own axis spun by up to π).
  */
 function hingeSums(problem: IkProblem, ws: CcdWorkspace, i: number): void {
   const sk = problem.skeleton, P = ws.effector, U = ws.effectorAxes, o = ws.pivot, a = ws.axis;
-  let C = 0, S = 0, W = 0, A = 0, N = 0;
+  let C = 0, S = 0, W = 0, A = 0, N2 = 0;
   for (let g = 0; g < problem.goals.length; g++) {
     const goal = problem.goals[g];
     if (!sk.moves[goal.effector * sk.jointCount + i]) continue;
@@ -135,21 +134,31 @@ function hingeSums(problem: IkProblem, ws: CcdWorkspace, i: number): void {
     S += w * (a[0] * (ry * dz - rz * dy) + a[1] * (rz * dx - rx * dz) + a[2] * (rx * dy - ry * dx)); // a·(r × d)
     W += w;
     A += w * (da - ra); // a·(t − p)
-    N += w * Math.sqrt((rx * rx + ry * ry + rz * rz) * (dx * dx + dy * dy + dz * dz)); // |r||d|, the terms' size
-    const R = goal.rotation, wo = goal.orientationWeight;
-    if (!R || !(wo > 0)) continue;
-    for (let c = 0; c < 3; c++) {
-      const ux = U[9 * g + 3 * c], uy = U[9 * g + 3 * c + 1], uz = U[9 * g + 3 * c + 2]; // the effector's axis c
-      const gx = R[c], gy = R[3 + c], gz = R[6 + c]; // the goal's axis c (column c of R)
-      const ua = ux * a[0] + uy * a[1] + uz * a[2], ga = gx * a[0] + gy * a[1] + gz * a[2];
-      C += wo * (ux * gx + uy * gy + uz * gz - ua * ga);
-      S += wo * (a[0] * (uy * gz - uz * gy) + a[1] * (uz * gx - ux * gz) + a[2] * (ux * gy - uy * gx));
-      N += wo; // |u||g| = 1
+    N2 += w * w * (rx * rx + ry * ry + rz * rz) * (dx * dx + dy * dy + dz * dz); // (w|r||d|)², the terms' size
+    if (goal.rotation && goal.orientationWeight > 0) {
+      axisSums(goal.rotation, goal.orientationWeight, U, 9 * g, a, ws.axisSums);
+      C += ws.axisSums[0]; S += ws.axisSums[1]; N2 += ws.axisSums[2];
     }
   }
-  if (!(C * C + S * S > 1e-24 * N * N)) { C = 0; S = 0; } // r⊥ or d⊥ zero: no turn
+  if (!(C * C + S * S > 1e-24 * N2)) { C = 0; S = 0; } // r⊥ or d⊥ zero (to rounding): no turn
   const s = ws.sums;
   s.C = C; s.S = S; s.W = W; s.A = A;
+}
+
+/**
+ * An orientation goal's terms: its effector's axes u_c (U[b + 3c …]) to be turned onto the goal's axes
+ * g_c (the columns of R), about the unit axis a; out[0], out[1], out[2] ← Σ w u⊥·g⊥, Σ w a·(u × g), Σ w².
+ */
+function axisSums(R: Float64Array, w: number, U: Float64Array, b: number, a: Float64Array, out: Float64Array): void {
+  let C = 0, S = 0;
+  for (let c = 0; c < 3; c++) {
+    const ux = U[b + 3 * c], uy = U[b + 3 * c + 1], uz = U[b + 3 * c + 2]; // the effector's axis c
+    const gx = R[c], gy = R[3 + c], gz = R[6 + c]; // the goal's axis c (column c of R)
+    const ua = ux * a[0] + uy * a[1] + uz * a[2], ga = gx * a[0] + gy * a[1] + gz * a[2];
+    C += w * (ux * gx + uy * gy + uz * gz - ua * ga);
+    S += w * (a[0] * (uy * gz - uz * gy) + a[1] * (uz * gx - ux * gz) + a[2] * (ux * gy - uy * gx));
+  }
+  out[0] = C; out[1] = S; out[2] = 3 * w * w; // |u||g| = 1
 }
 
 /**
@@ -231,18 +240,19 @@ function ballUpdate(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions
   rec.desired = desired;
   rec.angle = angle;
   for (let r = 0; r < 3; r++) rec.axis[r] = a[r];
-  ws.change[0] = angle; ws.change[1] = 0;
+  ws.change[0] = angle; ws.change[1] = 0; ws.change[2] = Math.cos(angle); ws.change[3] = Math.sin(angle);
   moveGoals(problem, ws, i);
 }
 
 /**
- * The goals' effectors (and axes) that joint i moves, turned by ws.change[0] about the axis ws.axis
- * through ws.pivot and slid by ws.change[1] along it (Rodrigues' formula).
+ * The goals' effectors (and axes) that joint i moves, turned by ws.change[0] (its cosine and sine in
+ * ws.change[2], [3]) about the axis ws.axis through ws.pivot and slid by ws.change[1] along it
+ * (Rodrigues' formula).
  */
 function moveGoals(problem: IkProblem, ws: CcdWorkspace, i: number): void {
   const turn = ws.change[0], slide = ws.change[1];
   if (turn === 0 && slide === 0) return;
-  const sk = problem.skeleton, o = ws.pivot, a = ws.axis, c = Math.cos(turn), s = Math.sin(turn);
+  const sk = problem.skeleton, o = ws.pivot, a = ws.axis, c = ws.change[2], s = ws.change[3];
   for (let g = 0; g < problem.goals.length; g++) {
     if (!sk.moves[problem.goals[g].effector * sk.jointCount + i]) continue;
     rotate(ws.effector, 3 * g, o, a, c, s, slide, true);
