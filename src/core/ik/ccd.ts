@@ -1,58 +1,40 @@
 /**
- * Cyclic Coordinate Descent (lecture: "Cyclic Coordinate Descent"; Wang & Chen 1991, "A combined
- * optimization method for solving the inverse kinematics problem of mechanical manipulators";
- * Lander 1998, "Making Kine More Flexible", Game Developer; Welman 1993, "Inverse kinematics and
- * geometric constraints for articulated figure manipulation", ch. 5).
+ * Cyclic Coordinate Descent, the enhanced variant (lecture: "Cyclic Coordinate Descent"; Wang & Chen
+ * 1991; Lander 1998; Welman 1993, ch. 5). The lecture's sweep is ./lecture/ccd.ts; this file is the
+ * same rule with the layers the options switch on, and `ccdSolver` runs the lecture file whenever
+ * every CCD layer is off (registry.ts lectureStep).
  *
- * One iteration (`step`) is one sweep from the tip to the root: each movable joint on the path of a
- * goal's effector, in turn, makes the single change of its own variable(s) that brings the
- * effector(s) it moves closest to their targets, all other joints held still. Each such joint update
- * is one sub-step in the trace (`CcdSubstep`).
+ * One iteration (`step`) is one sweep: each movable joint on the path of a goal's effector, in turn,
+ * makes the single change of its own variable(s) that brings the effector(s) it moves closest to
+ * their targets, all other joints held still (the rules by joint type, and for several goals or an
+ * orientation, are those of ./lecture/ccd.ts). Each joint update is one sub-step in the trace.
+ * Overshoot multiplies each change, damping caps each turn, the limits clamp; locked variables are
+ * skipped.
  *
- * The rule of one update, by joint type (o the pivot, a the unit world axis, r = p − o the vector to
- * the effector, d = t − o the vector to the target):
- * - revolute (and a cylindrical joint's θ, a planar joint's φ): project r and d onto the plane normal
- *   to a; the turn is the signed angle between them, θ = atan2(a·(r × d), r⊥·d⊥).
- *   With several goals (a tree, such as the humanoid), the turn minimising Σ wₖ|R(θ)rₖ − dₖ|² is
- *   θ = atan2(S, C) with S = Σ wₖ a·(rₖ × dₖ) and C = Σ wₖ rₖ⊥·dₖ⊥, because
- *   |R(θ)r − d|² = |r|² + |d|² − 2(r∥·d∥) − 2(C cos θ + S sin θ) (the same closed form as Canutescu &
- *   Dunbrack 2003, "Cyclic coordinate descent: a robotics algorithm for protein loop closure", which
- *   fits several points at once). One goal gives back the plain rule above.
- * - prismatic (and a cylindrical joint's d, a planar joint's u and v): slide to the closest point
- *   along the direction a: Δ = Σ wₖ a·(tₖ − pₖ) / Σ wₖ.
- * - screw: the revolute turn, then a few Newton steps on the same error with the coupled slide
- *   pitch·θ along a included (an approximation: the nearest local minimum), then the limits.
- * - spherical: turn about the axis n = Σ wₖ rₖ × dₖ (for one goal: the shortest arc from r to d),
- *   by the best angle about n (the hinge rule above), applied as a local increment with
- *   `Skeleton.composeSpherical`, then clamped to the limits.
- * Orientation goals: the effector's three unit axes act as three more vectors to align with the
- *   goal's axes (weight `orientationWeight`), in the same sums (Welman 1993 weighs position and
- *   orientation the same way).
- *
- * Look-ahead (on by default on chains of up to LOOKAHEAD_MAX_VARIABLES variables, `ccdLookahead:
- * true` forces it on longer ones; `ccdLookahead: false` gives the lecture's plain rule above): a hinge
- * chooses its turn so that the effector ends closest after one later joint of the same sweep has made
- * its own best turn too. This is what makes CCD converge in a few sweeps near full stretch and on
- * spatial chains, where plain CCD crawls; see the section "Look-ahead" below. A sweep with the
- * look-ahead is kept only if it lowered the error; otherwise it is redone with the plain rule, so no
- * iteration ever makes the error worse.
- *
- * Options read: `damping` caps each turn (radians; slides are not damped), `overshoot` multiplies
- * every change (turns and slides), `ccdLookahead`; locked variables are skipped, and joint limits are
- * enforced at every sub-step. A hinge that cannot make its turn because of a limit takes the same turn
- * the other way round (±2π) if that is allowed, or else stops at the better end of its allowed range.
- *
- * Obstacles (spheres, lecture: "dealing with obstacles"): after choosing a change, the links moved by
- * that joint (segments from each joint origin to its child joints' origins and to its effectors) are
- * checked along the motion; if they would enter a sphere (more deeply than they already were), the
- * change is cut back to the largest fraction that keeps them out (sampled along the motion, then
- * bisected). Only the moving joint's own motion is checked, not the rest of the sweep.
- *
- * Unreachable targets: with one goal beyond the reach bound, the sweep runs root to tip (plain rule;
- * not with ccdLookahead: false, the lecture's rule), which keeps a straight chain straight while it
- * turns toward the target: from the straight start every benchmark chain, the snakes included, ends
- * within ~1e-14 m of the closest reachable distance (see "Unreachable targets" below). Tip to root, a
- * snake curls and unrolls only slowly: long, gentle bends are CCD's slowest mode.
+ * The layers (each reports in trace.layers what it did):
+ * - look-ahead (`ccdLookahead`, chains of up to `lookaheadMaxVariables` variables): a hinge chooses
+ *   its turn so that the effector ends closest after one later joint of the same sweep has made its
+ *   own best turn too. This is what makes CCD converge in a few sweeps near full stretch and on
+ *   spatial chains, where the plain rule crawls; see the section "Look-ahead" below. A look-ahead
+ *   sweep is kept only if it lowered the error; otherwise it is redone with the plain rule.
+ * - root-to-tip sweep out of reach (`ccdReverseSweep`): with one goal beyond the reach bound, the
+ *   sweep runs root to tip (plain rule), which keeps a straight chain straight while it turns toward
+ *   the target: from the straight start every benchmark chain, the snakes included, ends within
+ *   ~1e-14 m of the closest reachable distance (see "Unreachable targets" below). Tip to root, a snake
+ *   curls and unrolls only slowly: long, gentle bends are CCD's slowest mode.
+ * - extrapolation (`ccdExtrapolate`): a whole sweep that removed less than half of the error is tried
+ *   four times as long along its own change of q, kept if closer (./layers/extrapolate.ts).
+ * - limit wrap (`limitWrap`): a hinge that cannot make its turn because of a limit takes the same
+ *   turn the other way round (±2π) if that is allowed, or else stops at the better end of its
+ *   allowed range (the lecture clamps the value: the nearer end).
+ * - saddle escape (`saddleEscape`): after a whole sweep that made no progress, the turn along a
+ *   direction of negative curvature of jacobianCommon.ts leaveSaddleAfter.
+ * - obstacle avoidance (`obstacleAvoidance`, spheres; lecture: "dealing with obstacles"): after
+ *   choosing a change, the links moved by that joint (segments from each joint origin to its child
+ *   joints' origins and to its effectors) are checked along the motion; if they would enter a sphere
+ *   (more deeply than they already were), the change is cut back to the largest fraction that keeps
+ *   them out (sampled along the motion, then bisected). Only the moving joint's own motion is
+ *   checked, not the rest of the sweep.
  *
  * Cost: a sweep is O(n). Going tip to root, joint i's frame depends only on the joints before it,
  * which this sweep has not moved yet, so the frames from the last `forward()` are still right for it;
@@ -189,8 +171,8 @@ function finishSweep(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
 // the chain already pointing at the target from its own pivot and turns little (Lander 1998 notes
 // that the order of the joints is free). So when the single goal lies beyond the reach bound of its
 // effector (Skeleton.reachUpperBound, measured from the root joint: no pose of the chain reaches it),
-// the sweep runs root to tip, plain rule, sub-steps recorded in that order. (The lecture's rule,
-// ccdLookahead: false, always sweeps tip to root.)
+// the sweep runs root to tip, plain rule, sub-steps recorded in that order (the layer
+// `ccdReverseSweep`; the lecture's rule always sweeps tip to root).
 //
 // Going root to tip, joint i's frame from the last forward() is out of date by the motion its
 // ancestors made earlier in this sweep. That motion is one rigid transform (they all lie on the path
@@ -524,7 +506,7 @@ function limitTurn(wrap: boolean): boolean {
 }
 
 // ---------------------------------------------------------------------------------------------------
-// Look-ahead (on by default; options.ccdLookahead = false gives the lecture's plain rule).
+// Look-ahead (the layer `ccdLookahead`; the lecture's plain rule is ./lecture/ccd.ts).
 //
 // Plain CCD is slow near full stretch and when unrolling a curled chain: a joint can only swing the
 // effector about its pivot, never change its distance from it, so an error in that distance, which is
@@ -558,12 +540,9 @@ function limitTurn(wrap: boolean): boolean {
 // partners, a sweep is not guaranteed to lower the error, so ccdPartialSweep checks and falls back.
 
 /**
- * Chains with more movable variables than this use the plain rule unless `ccdLookahead: true` asks
- * for the look-ahead. Measured (bench, snakes): a look-ahead sweep costs about 4× a plain one, and
- * from ~100 joints on the plain rule solves as reliably in no more time per solve (snake100: 6.5
- * plain sweeps ≈ 130–171 µs against 3 look-ahead sweeps ≈ 220–240 µs), while 10 plain iterations
- * of snake1000 fit a frame (≈ 1.7 ms against ≈ 7 ms). Short spatial chains need it (spatial7: 95.6 %
- * plain, 100 % with it).
+ * The default of `lookaheadMaxVariables`: longer chains use the plain rule even with the look-ahead
+ * on. A look-ahead sweep costs about four plain ones, and on long chains the plain rule is as sure
+ * in no more time per solve (bench/NOTES.md); short spatial chains need it.
  */
 export const LOOKAHEAD_MAX_VARIABLES = DEFAULT_OPTIONS.lookaheadMaxVariables;
 
