@@ -85,7 +85,8 @@ test.describe('the code labs', () => {
     await code.fill('function ccdAngle(pivot, effector, target) {\n  while (true) {}\n}');
     // when the lab gives up and when another widget answered a click, by the page's own clock
     await page.evaluate(() => {
-      const times = ((window as unknown as { __times: Record<string, number> }).__times = {});
+      const times: Record<string, number> = {};
+      (window as unknown as { __times: Record<string, number> }).__times = times;
       const result = document.querySelector('#ccd-lab [data-testid="lab-result"]') as HTMLElement;
       new MutationObserver(() => { if (result.dataset.result === 'failed' && !times.failed) times.failed = performance.now(); }).observe(result, { attributes: true });
       const other = document.getElementById('ccd-3')!;

@@ -54,8 +54,9 @@ export const LABS: Readonly<Record<LabName, LabSpec>> = {
 // Return radians, counter-clockwise positive. If the effector or the target
 // is at the pivot, there is no direction to turn to: return 0.
 function ccdAngle(pivot, effector, target) {
-  const r = [effector[0] - pivot[0], effector[1] - pivot[1]]; // pivot to effector
-  const d = [target[0] - pivot[0], target[1] - pivot[1]];     // pivot to target
+  // r: from the pivot to the effector; d: from the pivot to the target
+  const r = [effector[0] - pivot[0], effector[1] - pivot[1]];
+  const d = [target[0] - pivot[0], target[1] - pivot[1]];
   // your code: the signed angle from r to d
   return 0;
 }

@@ -25,7 +25,8 @@ export const mount: MountWidget = ({ mount: el, config, setState, setLive }) => 
   let t1 = cfgNumber(config, 'theta1', 0.3), t2 = cfgNumber(config, 'theta2', 1.2);
   const W = drawingWidth(el, 300, 640);
   const R = l1 + l2;
-  const view = new View2D({ width: W, height: Math.round(W * 0.8), extent: { x0: -0.25 * R, x1: 1.1 * R, y0: -0.55 * R, y1: 1.1 * R }, grid: 0.5, label: 'The two-link arm and the triangle of the law of cosines, with its angles labelled' });
+  // the view follows the triangle (it is refitted at every redraw), so that its labels stay readable on a phone
+  const view = new View2D({ width: W, height: Math.round(W * 0.8), extent: { x0: -R, x1: R, y0: -R, y1: R }, label: 'The two-link arm and the triangle of the law of cosines, with its angles labelled' });
   const readouts = h('div', { class: 'readouts readout', 'aria-live': 'polite' });
   el.append(
     view.svg,
@@ -39,8 +40,8 @@ export const mount: MountWidget = ({ mount: el, config, setState, setLive }) => 
     if (Math.abs(sweep) < 1e-3) return;
     view.arc(view.over, c, r, a0, a0 + sweep, { stroke: color, 'stroke-width': 2.5 });
     const mid = a0 + sweep / 2;
-    const at = view.toScreen(c[0] + (r + 0.09 * R) * Math.cos(mid), c[1] + (r + 0.09 * R) * Math.sin(mid));
-    view.text(view.over, [at[0] - 6, at[1] + 4], label, { 'font-size': 13, 'font-weight': 700, fill: color });
+    const at = view.toScreen(c[0] + (r + 0.05 * R) * Math.cos(mid), c[1] + (r + 0.05 * R) * Math.sin(mid));
+    view.text(view.over, [at[0] - 6, at[1] + 5], label, { 'font-size': 13, 'font-weight': 700, fill: color });
   }
 
   function draw(): void {
@@ -48,6 +49,10 @@ export const mount: MountWidget = ({ mount: el, config, setState, setLive }) => 
     const E: Vec2 = [sk.jointFrame[16 + 12], sk.jointFrame[16 + 13]];
     const P: Vec2 = [sk.effectorFrame[12], sk.effectorFrame[13]];
     const r = Math.hypot(P[0], P[1]);
+    // fit the view to the shoulder, the elbow, the tip and the angle marks around them
+    const xs = [0, E[0], P[0], 0.6 * R], ys = [0, E[1], P[1]];
+    const pad = 0.3 * R;
+    view.setExtent({ x0: Math.min(...xs) - pad, x1: Math.max(...xs) + pad, y0: Math.min(...ys) - pad, y1: Math.max(...ys) + pad });
     // the angles, from the drawn points
     const dir = (a: Vec2, b: Vec2) => Math.atan2(b[1] - a[1], b[0] - a[0]);
     const link1 = dir([0, 0], E), link2 = dir(E, P), phi = Math.atan2(P[1], P[0]);
@@ -69,15 +74,25 @@ export const mount: MountWidget = ({ mount: el, config, setState, setLive }) => 
       view.circle(view.main, p, 5, { fill: '#fff', stroke: 'var(--chain)', 'stroke-width': 2 });
       view.text(view.main, [p[0] - 16, p[1] - 8], name, { 'font-size': 12, 'font-weight': 700 });
     }
-    const mid = (a: Vec2, b: Vec2): Vec2 => [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2];
-    const side = (a: Vec2, b: Vec2, label: string, color: string) => { const m = view.toScreen(...mid(a, b)); view.text(view.main, [m[0] + 6, m[1] - 6], label, { 'font-size': 12, fill: color, 'font-style': 'italic' }); };
+    // a side's name beside its middle, on the side away from the triangle's centroid
+    const centroid: Vec2 = [(E[0] + P[0]) / 3, (E[1] + P[1]) / 3];
+    const side = (a: Vec2, b: Vec2, label: string, color: string) => {
+      const m: Vec2 = [(a[0] + b[0]) / 2, (a[1] + b[1]) / 2];
+      const len = Math.hypot(b[0] - a[0], b[1] - a[1]) || 1;
+      let nx = -(b[1] - a[1]) / len, ny = (b[0] - a[0]) / len;
+      if (nx * (m[0] - centroid[0]) + ny * (m[1] - centroid[1]) < 0) { nx = -nx; ny = -ny; }
+      const at = view.toScreen(m[0] + 0.07 * R * nx, m[1] + 0.07 * R * ny);
+      view.text(view.main, [at[0] - 5, at[1] + 5], label, { 'font-size': 13, fill: color, 'font-style': 'italic', 'font-weight': 700 });
+    };
     side([0, 0], E, 'l1', 'var(--chain)'); side(E, P, 'l2', 'var(--chain)'); side([0, 0], P, 'r', 'var(--c6)');
+    // at the shoulder, three arcs from the inside out: θ1 (x axis to link 1), β (link 1 to the tip), φ (x axis to the tip)
     const s = 0.16 * R;
-    mark([0, 0], s * 1.6, 0, link1, 'var(--c1)', 'θ1');
-    mark([0, 0], s, link1, beta, 'var(--c4)', 'β');
-    mark([0, 0], s * 2.3, 0, phi, 'var(--c6)', 'φ');
-    mark(E, s, link1, theta2, 'var(--c2)', 'θ2');
-    mark(E, s * 0.7, link2, wrapAngle(dir(E, [0, 0]) - link2), 'var(--c3)', 'γ');
+    mark([0, 0], s * 0.9, 0, link1, 'var(--c1)', 'θ1');
+    mark([0, 0], s * 1.45, link1, beta, 'var(--c4)', 'β');
+    mark([0, 0], s * 2.1, 0, phi, 'var(--c6)', 'φ');
+    // at the elbow: θ2 from link 1 produced to link 2, outside; γ inside the triangle
+    mark(E, s * 1.1, link1, theta2, 'var(--c2)', 'θ2');
+    mark(E, s * 0.6, link2, wrapAngle(dir(E, [0, 0]) - link2), 'var(--c3)', 'γ');
     const check2 = Math.abs(Math.abs(theta2) - (Math.PI - gamma));
     const betaFormula = Math.atan2(l2 * Math.sin(t2), l1 + l2 * Math.cos(t2));
     readouts.replaceChildren(

@@ -76,7 +76,8 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
 
   const W = columnWidth(el, 330);
   // the map: θ₁ to the right, θ₂ up, both from −π to π
-  const map = new View2D({ width: W, height: W, extent: { x0: -Math.PI, x1: Math.PI, y0: -Math.PI, y1: Math.PI }, label: 'The error landscape: the squared distance from the tip to the target over θ1 (across) and θ2 (up), with the solvers’ paths' });
+  // the torus [−π, π]², with a margin on the left and at the bottom for the axes' labels
+  const map = new View2D({ width: W, height: W, extent: { x0: -Math.PI - 0.55, x1: Math.PI + 0.12, y0: -Math.PI - 0.5, y1: Math.PI + 0.17 }, label: 'The error landscape: the squared distance from the tip to the target over θ1 (across) and θ2 (up), with the solvers’ paths' });
   const image = s('image', { preserveAspectRatio: 'none', 'aria-hidden': 'true' });
   const contours = s('g', { 'aria-hidden': 'true' });
   map.back.append(image, contours);
@@ -86,15 +87,13 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
   for (const tick of [-Math.PI, -Math.PI / 2, 0, Math.PI / 2, Math.PI]) {
     const label = ['−π', '−π/2', '0', 'π/2', 'π'][[-Math.PI, -Math.PI / 2, 0, Math.PI / 2, Math.PI].indexOf(tick)];
     const [x] = map.toScreen(tick, 0), [, y] = map.toScreen(0, tick);
-    map.line(map.back, [x, iy1], [x, iy1 - 4], { stroke: '#1b1f24', 'stroke-width': 1 });
-    map.line(map.back, [ix0, y], [ix0 + 4, y], { stroke: '#1b1f24', 'stroke-width': 1 });
-    if (tick !== -Math.PI) {
-      map.text(map.back, [x - 8, iy1 - 6], label, { 'font-size': 10, fill: '#1b1f24' });
-      map.text(map.back, [ix0 + 6, y + 4], label, { 'font-size': 10, fill: '#1b1f24' });
-    }
+    map.line(map.back, [x, iy1], [x, iy1 + 4], { stroke: '#1b1f24', 'stroke-width': 1 });
+    map.line(map.back, [ix0, y], [ix0 - 4, y], { stroke: '#1b1f24', 'stroke-width': 1 });
+    map.text(map.back, [x - 3 * label.length, iy1 + 15], label, { 'font-size': 10, fill: '#1b1f24' });
+    map.text(map.back, [ix0 - 7 - 6 * label.length, y + 4], label, { 'font-size': 10, fill: '#1b1f24' });
   }
-  map.text(map.back, [ix1 - 18, iy1 - 18], 'θ₁', { 'font-size': 13, 'font-weight': 700 });
-  map.text(map.back, [ix0 + 22, iy0 + 16], 'θ₂', { 'font-size': 13, 'font-weight': 700 });
+  map.text(map.back, [map.toScreen(Math.PI / 4, 0)[0] - 14, iy1 + 15], 'θ₁ →', { 'font-size': 12, 'font-weight': 700 });
+  map.text(map.back, [ix0 - 30, iy0 + 30], 'θ₂ ↑', { 'font-size': 12, 'font-weight': 700 });
   const startHandle = map.draggable('Start pose (θ1, θ2)', start, (p) => { start = [wrapAngle(p[0]), wrapAngle(p[1])]; recompute(false); }, { color: '#ffffff', step: 0.05 });
 
   const arm = new View2D({ width: W, height: W, extent: chainExtent(sk, 'xy'), grid: 0.5, label: 'The two-link arm at the chosen iteration of each solver, and its target' });
@@ -187,7 +186,7 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
       const [x, y] = map.toScreen(c.theta[0], c.theta[1]);
       if (c.kind === 'minimum') map.circle(map.over, [x, y], 5, { fill: '#1b1f24', stroke: '#fff', 'stroke-width': 1.5 });
       else if (c.kind === 'saddle') map.over.append(s('path', { d: `M${x - 5} ${y - 5}L${x + 5} ${y + 5}M${x - 5} ${y + 5}L${x + 5} ${y - 5}`, stroke: '#1b1f24', 'stroke-width': 2.5 }));
-      else map.over.append(s('polygon', { points: `${x},${y - 6} ${x - 5},${y + 4} ${x + 5},${y + 4}`, fill: '#1b1f24', stroke: '#fff', 'stroke-width': 1 }));
+      else map.over.append(s('polygon', { points: `${x},${y - 7} ${x - 6},${y + 5} ${x + 6},${y + 5}`, fill: '#ffffff', stroke: '#1b1f24', 'stroke-width': 1.5 }));
     }
     const errs: Record<string, number> = {};
     arm.main.replaceChildren();
@@ -204,7 +203,7 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
       if (!visible.has(x.key)) continue;
       for (const piece of wrappedPieces(part)) {
         const pts = piece.map((p) => map.toScreen(p[0], p[1]).map((v) => v.toFixed(1)).join(',')).join(' ');
-        map.main.append(s('polyline', { points: pts, fill: 'none', stroke: x.color, 'stroke-width': 2.5, 'stroke-dasharray': x.dash ?? null, 'stroke-linejoin': 'round' }));
+        map.main.append(s('polyline', { points: pts, fill: 'none', stroke: x.color, 'stroke-width': 3, 'stroke-dasharray': x.dash ?? null, 'stroke-linejoin': 'round' }));
         for (const p of piece) map.circle(map.main, map.toScreen(p[0], p[1]), 2, { fill: x.color });
       }
       sk.setQ(last);

@@ -38,7 +38,7 @@ export const mount: MountWidget = ({ mount: el, config, setState, setLive }) => 
   const table = h('table', {});
   const note = h('p', { class: 'widget-note' });
 
-  const motionSelect = select('Acceleration', [['spring', 'a = −k·x (a spring)'], ['drag', 'a = −g − c·v (falling with drag, up positive)'], ['constant', 'a = g (constant)']], motionName, (v) => { motionName = v as MotionName; update(); });
+  const motionSelect = select('Acceleration', [['spring', 'a = −k·x (a spring)'], ['drag', 'a = −g − c·v (falling with drag, up positive)'], ['constant', 'a = −g (constant, falling freely)']], motionName, (v) => { motionName = v as MotionName; update(); });
   const dtSlider = slider({ label: 'step dt', min: -2.3, max: -0.3, step: 0.01, value: Math.log10(dt), format: (x) => `${fmt(Math.pow(10, x), 3)} s`, onInput: (x) => { dt = Math.pow(10, x); update(); } });
 
   el.append(

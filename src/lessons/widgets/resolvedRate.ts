@@ -35,7 +35,8 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive,
 
   const W = drawingWidth(el, 300, 640);
   const view = new View2D({ width: W, height: Math.round(W * 0.7), extent: chainExtent(sk, 'xy'), grid: 0.5, label: 'The chain, and the tip velocity its joint speeds produce' });
-  const readouts = h('div', { class: 'readouts readout', 'aria-live': 'polite' });
+  // (not in the monospace font of the other readouts: its combining dot, θ̇, would sit beside the θ)
+  const readouts = h('div', { class: 'readouts', 'aria-live': 'polite' });
   const sliders = Array.from({ length: n }, (_, v) => slider({
     label: `θ̇${v + 1} (rad/s)`, min: -2, max: 2, step: 0.05, value: speeds[v], format: (x) => fmt(x, 2),
     onInput: (x) => { speeds[v] = x; trail.length = 0; origin = Float64Array.from(sk.q); draw(); },
