@@ -456,11 +456,14 @@ describe('Jacobian transpose: Buss\'s optimal α', () => {
         const { m, n, J, e, dq } = jac;
         const g = new Float64Array(n);
         for (let j = 0; j < n; j++) for (let i = 0; i < m; i++) g[j] += J[i * n + j] * e[i];
-        // Buss's α = ⟨e, JJᵀe⟩ / ⟨JJᵀe, JJᵀe⟩ = |Jᵀe|² / |J Jᵀe|², written out here
-        let gg = 0, hh = 0;
+        // Buss's α = ⟨e, JJᵀe⟩ / ⟨JJᵀe, JJᵀe⟩ = |Jᵀe|² / |J Jᵀe|², written out here (0 where Jᵀe = 0 to
+        // rounding, |Jᵀe| ≤ 1e-12‖J‖|e|: the straight chain with the target on its line)
+        let gg = 0, hh = 0, JJ = 0, ee = 0;
         for (let j = 0; j < n; j++) gg += g[j] * g[j];
         for (let i = 0; i < m; i++) { let h = 0; for (let j = 0; j < n; j++) h += J[i * n + j] * g[j]; hh += h * h; }
-        const alpha = hh > 0 ? gg / hh : 0;
+        for (let k = 0; k < m * n; k++) JJ += J[k] * J[k];
+        for (let i = 0; i < m; i++) ee += e[i] * e[i];
+        const alpha = hh > 0 && gg > 1e-24 * JJ * ee ? gg / hh : 0;
         expect(Math.abs(jac.alpha! - alpha)).toBeLessThanOrEqual(1e-12 * alpha);
         // and bit for bit the lecture file's α
         expect(jac.alpha).toBe(transposeDelta(new Float64Array(n), J, e, m, n, new Float64Array(m)));
