@@ -579,6 +579,8 @@ describe('lessons 6 and 8: what the lecture variant does, and what a layer chang
     const turns = lecture.traces[0].substeps!.map((x) => [x.joint, Math.abs(x.angle)]);
     expect(turns.map(([j]) => j)).toEqual([3, 2, 1, 0]); // tip to root
     expect(turns[0][1]).toBeGreaterThan(5 * turns[3][1]); // j4 turns over 5× as far as j1
+    expect((turns[0][1] * 180) / Math.PI).toBeCloseTo(59, 0); // the lesson: "about 59°"
+    expect((turns[3][1] * 180) / Math.PI).toBeCloseTo(10, 0); // "and the root joint j1 by only 10°"
     expect(lecture.converged).toBeGreaterThan(100);
     expect(lecture.converged).toBeLessThan(150);
     expect(steps('planar4', [0.3, 0.3, 0.3, 0.3], [1.0, 2.5], ccd, { ccdLookahead: true }, 3).converged).toBe(1);
@@ -873,5 +875,73 @@ describe('lesson 10: obstacles switch the avoidance layer on, and the greedy CCD
     expect([dls.status, dls.iterations]).toEqual(['converged', 9]);
     expect([ccd.status, ccd.iterations]).toEqual(['stalled', 12]);
     expect(ccd.positionError).toBeCloseTo(1.96, 2);
+  });
+});
+
+describe('the numbers in the prose of lessons 6 and 8 (measured once, kept here)', () => {
+  function iterations(chain: string, q: number[], t: number[], solver: import('../../src/core/ik/types').Solver, partial: Partial<Parameters<typeof withDefaults>[0]>, cap = 100) {
+    const sk = new Skeleton(loadChain(chain));
+    sk.setQ(q);
+    const problem = makeProblem(sk, [{ position: [t[0], t[1], 0] }]);
+    const options = withDefaults(partial);
+    const ws = solver.createWorkspace(problem, options);
+    const traces = [];
+    for (let i = 1; i <= cap; i++) {
+      traces.push(structuredClone(solver.step(problem, ws, options)));
+      if (traces[i - 1].errorAfter <= 1e-3) return { n: i, traces };
+    }
+    return { n: Infinity, traces };
+  }
+
+  it('lesson 6: CCD’s first sweep on planar3 takes the error from 2.34 m to about 0.4 m, and it converges in 3', () => {
+    const { n, traces } = iterations('planar3', [0, 0, 0], [1.2, 1.5], ccdSolver, {});
+    expect(traces[0].errorBefore).toBeCloseTo(2.34, 2);
+    expect(traces[0].errorAfter).toBeCloseTo(0.4, 1);
+    expect(n).toBe(3);
+  });
+
+  it('lesson 8: the fixed α: 0.1 needs 75 iterations, 0.08 and above converge, 0.07 and below do not; the best, about 0.26, 26; Buss’s α 21, alternating near 0.19 and 0.48; DLS 5', async () => {
+    const { dlsSolver } = await import('../../src/core/ik/dls');
+    const run = (alpha: number) => iterations('planar3', [0.3, 0.3, 0.3], [1.2, 1.5], jacobianTransposeSolver, { alphaMode: 'fixed', alpha }).n;
+    expect(run(0.1)).toBe(75);
+    expect(run(0.08)).toBeLessThan(100);
+    for (const a of [0.02, 0.05, 0.07]) expect(run(a)).toBe(Infinity);
+    const fixed = Array.from({ length: 99 }, (_, k) => 0.02 + 0.01 * k).map((a) => [a, run(a)] as const);
+    const best = Math.min(...fixed.map(([, n]) => n));
+    expect(best).toBe(26);
+    expect(fixed.filter(([, n]) => n === best).map(([a]) => a.toFixed(2))).toContain('0.26');
+    // from about 0.33 up: no convergence but for a lucky value or two
+    expect(fixed.filter(([a, n]) => a >= 0.325 && n < Infinity).length).toBeLessThanOrEqual(2);
+    const buss = iterations('planar3', [0.3, 0.3, 0.3], [1.2, 1.5], jacobianTransposeSolver, {});
+    expect(buss.n).toBe(21);
+    const alphas = buss.traces.slice(5).map((x) => x.jacobian!.alpha!);
+    for (const a of alphas) expect(Math.min(Math.abs(a - 0.19), Math.abs(a - 0.48))).toBeLessThan(0.03);
+    expect(iterations('planar3', [0.3, 0.3, 0.3], [1.2, 1.5], dlsSolver, {}).n).toBe(5);
+  });
+  it('lesson 8: beyond reach the pseudo-inverse moves for over a hundred iterations, DLS (λ = 0.3) stops moving after about fifteen; near the singular start λ = 1 needs 13 against 5', async () => {
+    const { dlsSolver } = await import('../../src/core/ik/dls');
+    const { pseudoInverseSolver } = await import('../../src/core/ik/pseudoInverse');
+    /** the last iteration in which a joint moved by more than 1 mrad */
+    const lastMove = (solver: import('../../src/core/ik/types').Solver, partial: Partial<Parameters<typeof withDefaults>[0]>, n: number) => {
+      const sk = new Skeleton(loadChain('planar4'));
+      sk.setQ([0.2, 0.2, 0.2, 0.2]);
+      const problem = makeProblem(sk, [{ position: [2.82, 1.03, 0] }]);
+      const options = withDefaults(partial);
+      const ws = solver.createWorkspace(problem, options);
+      let last = 0;
+      for (let i = 1; i <= n; i++) {
+        const before = Float64Array.from(sk.q);
+        solver.step(problem, ws, options);
+        if (Array.from(sk.q).some((x, v) => Math.abs(x - before[v]) > 1e-3)) last = i;
+      }
+      return last;
+    };
+    expect(lastMove(pseudoInverseSolver, {}, 300)).toBeGreaterThan(100);
+    expect(lastMove(pseudoInverseSolver, {}, 300)).toBeLessThan(300);
+    const dls = lastMove(dlsSolver, { lambda: 0.3 }, 60);
+    expect(dls).toBeGreaterThanOrEqual(12);
+    expect(dls).toBeLessThanOrEqual(18);
+    expect(iterations('planar4', [0, 0.02, 0.02, 0.02], [1.5, 1.0], dlsSolver, { lambda: 1 }).n).toBe(13);
+    expect(iterations('planar4', [0, 0.02, 0.02, 0.02], [1.5, 1.0], dlsSolver, { lambda: 0.3 }).n).toBe(5);
   });
 });
