@@ -6,9 +6,10 @@
  * Jᵀe is the direction in which ½|e|² falls fastest (its negative gradient). To first order the step
  * moves the effector by JΔθ = αJJᵀe, leaving e − αJJᵀe; Buss's α minimises the length of that
  * (set d/dα |e − αJJᵀe|² = 0). α = 0 when JJᵀe = 0, and when Jᵀe = 0 (a stationary point such as a
- * saddle), also to rounding: |Jᵀe| ≤ 1e-12 ‖J‖|e|. (There Jᵀe is rounding noise, and a joint that
- * cannot move the effector, with a zero column of J, made JJᵀe nearly 0 too: α reached 1e40 and the
- * step 1e19 rad.)
+ * saddle), also to rounding: |Jᵀe| ≤ 1e-12 max(‖J‖, 1 m)|e|. (There Jᵀe is rounding noise, and a joint
+ * that cannot move the effector, with a zero column of J, made JJᵀe nearly 0 too: α reached 1e40 and
+ * the step 1e19 rad. The 1 m: J's entries are rounded to about 1e-16 of the chain's size, so a J whose
+ * every entry is that small, the effector on every axis, is all rounding.)
  */
 import { mulJ, mulJt } from '../../math/linalg';
 import type { JacobianWorkspace } from '../jacobianCommon';
@@ -26,7 +27,7 @@ export function transposeDelta(dq: Float64Array, J: Float64Array, e: Float64Arra
     let num = 0, den = 0, ee = 0, JJ = 0;
     for (let i = 0; i < m; i++) { num += e[i] * jjte[i]; den += jjte[i] * jjte[i]; ee += e[i] * e[i]; } // ⟨e, JJᵀe⟩, ⟨JJᵀe, JJᵀe⟩, |e|²
     for (let k = 0; k < m * n; k++) JJ += J[k] * J[k]; // ‖J‖² (Frobenius)
-    a = den > 0 && num > 1e-24 * JJ * ee ? num / den : 0; // (⟨e, JJᵀe⟩ = |Jᵀe|²)
+    a = den > 0 && num > 1e-24 * Math.max(JJ, 1) * ee ? num / den : 0; // (⟨e, JJᵀe⟩ = |Jᵀe|²)
   }
   for (let v = 0; v < n; v++) dq[v] *= a;
   return a;
