@@ -21,7 +21,9 @@ import { transposeDelta } from '../../src/core/ik/lecture/transpose';
 import { pseudoInverseSolver } from '../../src/core/ik/pseudoInverse';
 import { dlsSolver } from '../../src/core/ik/dls';
 import { sdlsSolver } from '../../src/core/ik/sdls';
-import { deepestPenetration, linkSegments, symmetricEigenvalues, type JacobianWorkspace } from '../../src/core/ik/jacobianCommon';
+import type { JacobianWorkspace } from '../../src/core/ik/jacobianCommon';
+import { deepestPenetration, linkSegments } from '../../src/core/ik/layers/obstacles';
+import { symmetricEigenvalues } from '../../src/core/math/linalg';
 import { arbChain, arbQ, loadChain, serialChain, snakeAxis } from '../helpers/chains';
 
 const SOLVERS: readonly Solver[] = [jacobianTransposeSolver, pseudoInverseSolver, dlsSolver, sdlsSolver];
@@ -457,13 +459,13 @@ describe('Jacobian transpose: Buss\'s optimal α', () => {
         const g = new Float64Array(n);
         for (let j = 0; j < n; j++) for (let i = 0; i < m; i++) g[j] += J[i * n + j] * e[i];
         // Buss's α = ⟨e, JJᵀe⟩ / ⟨JJᵀe, JJᵀe⟩ = |Jᵀe|² / |J Jᵀe|², written out here (0 where Jᵀe = 0 to
-        // rounding, |Jᵀe| ≤ 1e-12‖J‖|e|: the straight chain with the target on its line)
+        // rounding, |Jᵀe| ≤ 1e-12 max(‖J‖, 1 m)|e|: the straight chain with the target on its line)
         let gg = 0, hh = 0, JJ = 0, ee = 0;
         for (let j = 0; j < n; j++) gg += g[j] * g[j];
         for (let i = 0; i < m; i++) { let h = 0; for (let j = 0; j < n; j++) h += J[i * n + j] * g[j]; hh += h * h; }
         for (let k = 0; k < m * n; k++) JJ += J[k] * J[k];
         for (let i = 0; i < m; i++) ee += e[i] * e[i];
-        const alpha = hh > 0 && gg > 1e-24 * JJ * ee ? gg / hh : 0;
+        const alpha = hh > 0 && gg > 1e-24 * Math.max(JJ, 1) * ee ? gg / hh : 0;
         expect(Math.abs(jac.alpha! - alpha)).toBeLessThanOrEqual(1e-12 * alpha);
         // and bit for bit the lecture file's α
         expect(jac.alpha).toBe(transposeDelta(new Float64Array(n), J, e, m, n, new Float64Array(m)));

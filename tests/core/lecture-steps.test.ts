@@ -251,7 +251,7 @@ function mulTransposeVec(J: number[][], y: number[]): number[] { return J[0].map
 /**
  * Δθ = αJᵀe; Buss's α = ⟨e, JJᵀe⟩ / ⟨JJᵀe, JJᵀe⟩, or a fixed α (slide "Inverting the Jacobian –
  * Transpose"). Buss's α is 0 where JJᵀe = 0 or Jᵀe = 0 (a stationary point), here to rounding:
- * |Jᵀe| ≤ 1e-12 ‖J‖|e|. Returns null (Buss's α) where α is known only to worse than about 1e-10:
+ * |Jᵀe| ≤ 1e-12 max(‖J‖, 1 m)|e|. Returns null (Buss's α) where α is known only to worse than about 1e-10:
  * near a stationary point (|Jᵀe| < 1e-6 ‖J‖|e|) or where JJᵀe is small against ‖J‖|Jᵀe| (< 1e-3).
  */
 function transposeStep(run: Run, q: number[], fixedAlpha: number | null): number[] | null {
@@ -261,25 +261,27 @@ function transposeStep(run: Run, q: number[], fixedAlpha: number | null): number
   const hh = h.reduce((s, x) => s + x * x, 0), gg = g.reduce((s, x) => s + x * x, 0);
   const JJ = J.flat().reduce((s, x) => s + x * x, 0), ee = dot(e, e);
   let alpha = fixedAlpha ?? 0;
-  if (fixedAlpha === null && hh > 0 && gg > 1e-24 * JJ * ee) {
-    if (gg < 1e-12 * JJ * ee || hh < 1e-6 * JJ * gg) return null;
+  const big = Math.max(JJ, 1); // (J's rounding: about 1e-16 of the chain's size, 1 m here or more)
+  if (fixedAlpha === null && hh > 0 && gg > 1e-24 * big * ee) {
+    if (gg < 1e-12 * big * ee || hh < 1e-6 * JJ * gg) return null;
     alpha = dot(e, h as V3) / hh;
   }
   return applyStep(run, q, g.map((x) => alpha * x));
 }
 
 /**
- * Δθ = J†e = Σᵢ (uᵢ·e / σᵢ) vᵢ over the σᵢ > cutoff·σmax (σ ≤ that, or σ = 0, counts as 0), from
- * ml-matrix's SVD (slide "Inverting the Jacobian – Pseudo-inverse"). Returns null where some σ lies
- * within 1e-6 of the cut-off (whether it counts then depends on rounding), and where the step is
+ * Δθ = J†e = Σᵢ (uᵢ·e / σᵢ) vᵢ over the σᵢ > cutoff·σmax (σ ≤ that, or σ = 0, counts as 0; and
+ * σ ≤ 1e-12 m/rad, which is rounding), from ml-matrix's SVD (slide "Inverting the Jacobian –
+ * Pseudo-inverse"). Returns null where some σ lies within 1e-6 of the cut-off, or between 1e-14 and
+ * 1e-10 (whether it counts then depends on rounding), and where the step is
  * known only to worse than 1e-10: J's entries carry rounding errors δ ≈ 1e-15 L (L the problem's
  * size), which move J†e by about δ(L + |e|)/σ², σ the smallest singular value kept.
  */
 function pseudoInverseStep(run: Run, q: number[], cutoff: number): number[] | null {
   const J = jacobian(run.chain, q, run.locked), e = errorOf(run, q);
   const { U, V, sigma } = svdOf(J);
-  const sMax = Math.max(...sigma), limit = cutoff * sMax;
-  if (sigma.some((s) => Math.abs(s - limit) <= 1e-6 * sMax)) return null;
+  const sMax = Math.max(...sigma), limit = Math.max(cutoff * sMax, 1e-12);
+  if (sigma.some((s) => Math.abs(s - cutoff * sMax) <= 1e-6 * sMax || (s > 1e-14 && s < 1e-10))) return null;
   const L = sizeOf(run), sKept = Math.min(...sigma.filter((s) => s > limit && s > 0));
   if ((1e-15 * L * (L + norm(e))) / (sKept * sKept) > 1e-10) return null;
   const dq = new Array<number>(J[0].length).fill(0);
@@ -503,6 +505,24 @@ describe('a joint whose axis passes through the effector does not turn (r⊥ = 0
     const { qs } = runCore(run, 'jacobian-transpose', {}, 3);
     expect(qs.length).toBe(4);
     for (const q of qs) expect(q).toEqual(run.q0);
+  });
+
+  it('lecture transpose and pseudo-inverse: nothing moves where the effector is on every joint\'s axis (J is all rounding; the pseudo-inverse sent a joint to its limit)', () => {
+    // two hinges about z, the links and the effector along z: J = 0 but for rounding (about 1e-17)
+    const chain: Chain = {
+      joints: [
+        { xyz: [0, 0, 0.1], rpy: [0, 0, 0], axis: [2.146667736360785e-87, 0, -1], limit: [-0.2, 2.4997632322137417] },
+        { xyz: [0, 7.08186055051518e-82, -1], rpy: [0, 0, 0], axis: [0, 0, 1], limit: null },
+      ],
+      effector: [0, 0, 1],
+    };
+    for (const solver of ['jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls'] as SolverName[]) {
+      for (const q0 of [[2.457620623617683, -Math.PI], [0.3, 1.1], [-0.1, 2.5]]) {
+        const run: Run = { chain, q0, target: [-3.0706447416961304, -2.632470718714541, 0.1], locked: [false, false] };
+        const { qs } = runCore(run, solver, {}, 3);
+        for (const q of qs) for (let v = 0; v < 2; v++) expect(Math.abs(q[v] - q0[v]), solver).toBeLessThan(1e-9);
+      }
+    }
   });
 
   it('lecture SDLS: the wrist stays where it is also where all of J is small (the effector 1e-6 m from the root\'s axis)', () => {
