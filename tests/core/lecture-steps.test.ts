@@ -451,7 +451,9 @@ describe('lecture FABRIK: every iteration moves the points as Algorithm 1 does',
       for (const [k, trace] of traces.entries()) {
         expect(trace.variant).toBe('lecture');
         const mine = fabrikIteration(points, d, base, run.target);
-        if (norm(sub(run.target, base)) > d.reduce((s, x) => s + x, 0)) stretched++; else reaching++;
+        const gap = norm(sub(run.target, base)) - d.reduce((s, x) => s + x, 0);
+        if (Math.abs(gap) < 1e-9) { points = asPoints(trace.backward!); continue; } // (the target at the reach to rounding: either case may be taken)
+        if (gap > 0) stretched++; else reaching++;
         const fwd = asPoints(trace.forward!), bwd = asPoints(trace.backward!);
         expect(bwd.length).toBe(points.length);
         const size = 1 + Math.max(...points.map(norm), norm(run.target));
