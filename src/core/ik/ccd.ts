@@ -46,7 +46,7 @@
 import { JointKind, type Skeleton } from '../chain/skeleton';
 import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '../math/quaternion';
 import { recordDistance } from './goals';
-import { leaveSaddleAfter } from './jacobianCommon';
+import { leaveSaddleAfter } from './layers/saddleEscape';
 import { DEFAULT_OPTIONS, resetLayerTrace, type IkProblem, type Obstacle, type Solver, type SolverOptions, type StepTrace } from './types';
 import { lectureCcdSweep } from './lecture/ccd';
 import { extrapolate } from './layers/extrapolate';

@@ -4,7 +4,7 @@
  * Built once per problem; rebuilt when the locks or the goals' effectors change.
  */
 import { JointKind } from '../chain/skeleton';
-import type { SaddleScratch } from './jacobianCommon';
+import type { SaddleScratch } from './layers/saddleEscape';
 import { createExtrapolation, type Extrapolation } from './layers/extrapolate';
 import { createVariantMemo, type VariantMemo } from './registry';
 import { createLayerTrace, type CcdSubstep, type IkProblem, type StepTrace } from './types';

@@ -1,65 +1,22 @@
 /**
- * Damped least squares (lecture: "Levenberg-Marquardt Damped Least Squares"; Buss §6; Wampler 1986,
- * Nakamura & Hanafusa 1986).
+ * Damped least squares, the enhanced variant (lecture: "Levenberg-Marquardt Damped Least Squares";
+ * Buss §6; Wampler 1986, Nakamura & Hanafusa 1986). The lecture's rule, Δθ = Jᵀ(JJᵀ + λ²I)⁻¹e with a
+ * constant λ, is ./lecture/dls.ts; `dlsSolver` runs it whenever every DLS layer is off. This file
+ * adds the layers:
  *
- *   Δθ = Jᵀ (J Jᵀ + λ² I)⁻¹ e
+ * - adaptive damping (`adaptiveDamping`, ./layers/adaptiveDamping.ts): λ = factor·|e| instead of the
+ *   constant λ, strongly damped far away and the Gauss–Newton step near the target;
+ * - the line search (`lineSearch`), which for DLS retries a rejected step with λ raised, as
+ *   Levenberg–Marquardt does (raiseDamping below), rather than halving it: a larger λ turns Δθ from
+ *   the Gauss–Newton step toward the gradient Jᵀe and shortens it, so some λ always lowers the error,
+ *   where merely shortening the Gauss–Newton step fails near a singular pose, whose direction is the
+ *   problem;
+ * - the Newton stretch out of reach, the limit blocking and wrap, the step and target clamps and the
+ *   saddle escape, shared by the four Jacobian methods (./jacobianCommon.ts, ./layers/);
+ * - obstacle avoidance (`obstacleAvoidance`), below.
  *
- * Δθ minimises |J Δθ − e|² + λ² |Δθ|²: follow e as well as possible, but pay λ² for every unit of
- * joint motion. Equivalently Δθ = (JᵀJ + λ²I)⁻¹ Jᵀ e (the two forms are equal for every λ > 0; the
- * first solves an m×m system, m = goal rows, which is small however many joints there are). In the
- * singular directions (σᵢ → 0) the response σᵢ / (σᵢ² + λ²) stays bounded by 1/(2λ), where the
- * pseudo-inverse's 1/σᵢ explodes; in well-conditioned directions (σᵢ ≫ λ) it is nearly 1/σᵢ.
- *
- * The m×m system J Jᵀ + λ² I is symmetric positive definite for λ > 0: Cholesky solves it
- * (../math/linalg.ts choleskySolve).
- *
- * ## The damping λ
- *
- * λ has the units of J's entries (metres per radian for position rows), so one number cannot suit a
- * chain of 5 cm links and one of 1 m links. Two ways of choosing it (options.dampingMode):
- *
- * - 'fixed':     λ = options.lambda · L      L the chain's reach, metres (the largest reach of a goal's
- *                                           effector: jacobianCommon.ts characteristicLength)
- * - 'adaptive':  λ = options.lambda · |e|    |e| the length of this step's error vector (the default)
- *
- * 'fixed' is Buss's DLS, made relative to the chain's size: the default options.lambda = 0.3 gives
- * λ = 0.9 on planar3 (three 1 m links), inside the 0.6–1.1 of Buss's demo for his trees of unit
- * links. A constant λ converges linearly near the solution, at rate λ² / (σᵢ² + λ²) per step in each
- * singular direction: fine to 1e-3 in a demo, but not to the 1e-5 that real arms are held to (measured,
- * full poses with 50 restarts of 100 iterations: Puma 43 %, Panda 70 %, UR5 62 %).
- *
- * 'adaptive' is Chan & Lawrence's error-damped pseudo-inverse ("General inverse kinematics with the
- * error damped pseudoinverse", ICRA 1988; the "chan" method of Robotics Toolbox's ikine_LM): λ² grows
- * with the squared error, so the step is strongly damped far away and becomes the Gauss–Newton step
- * J†e as the effector closes in: quadratic convergence at the end. It scales with the chain by itself
- * (|e| is a length) and needs no memory from one step to the next (λ comes from the current e), so
- * every step can still be replayed on its own. With options.lambda = 0.3, measured with this file's
- * line search on the benchmark's chains (planar3, planar10, spatial7, snake100; 100 iterations from
- * the straight start): every reachable target converges, the unreachable ones end stretched toward
- * the target (on planar3, planar10 and spatial7 within 1e-9 m of the closest reachable distance), and
- * the three real arms reach full 6-D poses to 1e-5 in 10–17 iterations (median; 100 % of the
- * benchmark's 500 poses per arm with restarts).
- * 0.1–0.3 all work; above 0.5 the far-away steps get slow.
- *
- * A step may still be too long where the linear model is poor: for a target out of reach, the large
- * residual bends the error surface in a way J alone does not see (Gauss–Newton ignores the
- * second-order term e·∂²p/∂θ²), and the chain would flip from side to side instead of stretching
- * (Buss's "jitter" for too small a λ). So a step is taken only if it lowers the error; otherwise λ is
- * raised and the step solved again, as Levenberg–Marquardt does (see raiseDamping and
- * jacobianCommon.ts finishJacobianStep).
- *
- * Buss's other two safeguards apply as well: the target distance is clamped (options.clampDistance,
- * off by default) and the largest joint change is clamped to options.maxStep.
- *
- * ## Targets out of reach: Newton steps
- *
- * Where the target lies farther from the root than the chain's reach bound (one position goal, no
- * obstacles, no spherical joint on its path), the residual cannot vanish, Gauss–Newton's premise
- * fails, and the step is instead the regularized Newton step (H + μI)Δθ = Jᵀe with the full Hessian
- * H, μ = ‖Jᵀe‖/maxStep, shared by all four Jacobian methods: see ./newtonStretch.ts (measured on
- * snake100 before it: Gauss–Newton DLS left 67 % of the unreachable targets more than 1e-3 m from
- * stretched after 100 iterations). A rejected Newton step is retried with μ raised, like λ² here
- * (newtonStretch.ts retryNewton); the trace's λ is then √μ.
+ * The m×m system J Jᵀ + λ² I (m goal rows: small however many joints there are) is symmetric positive
+ * definite for λ > 0: Cholesky solves it (../math/linalg.ts choleskySolve).
  *
  * ## Obstacles (problem.obstacles: spheres)
  *
@@ -87,23 +44,19 @@
  */
 import { choleskySolve, choleskySubstitute, jjt, mulJ, mulJt } from '../math/linalg';
 import { lectureDls } from './lecture/dls';
+import { setDamping } from './layers/adaptiveDamping';
+import { deepestPenetration, linkSegments, pointJacobianRow, segmentEnds, segmentPointDistance, type LinkSegments } from './layers/obstacles';
 import { lectureJacobianStep } from './lecture/jacobianStep';
 import { lectureStepFor } from './registry';
 import {
   beginEnhancedStep,
   beginJacobianStep,
   createJacobianWorkspace,
-  deepestPenetration,
   finishJacobianStep,
   jacobianDirection,
   setManipulabilityFromGram,
-  linkSegments,
-  pointJacobianRow,
-  segmentEnds,
-  segmentPointDistance,
   type JacobianStepTrace,
   type JacobianWorkspace,
-  type LinkSegments,
 } from './jacobianCommon';
 import type { IkProblem, Solver, SolverOptions } from './types';
 
@@ -121,18 +74,6 @@ export interface DlsWorkspace extends JacobianWorkspace {
   allowedPenetration: number;
   /** the λ of the step being tried (raised when a step is rejected) */
   lambdaNow: number;
-}
-
-/**
- * The damping for this step, λ in metres (see the header), into ws.lambdaNow: options.lambda·L
- * ('fixed') or options.lambda·|e| ('adaptive', the default), |e| = ws.errorNorm.
- */
-export function setDamping(options: SolverOptions, ws: DlsWorkspace): void {
-  // the adaptive-damping layer: λ = factor·|e|; else the lecture's constant λ
-  if (options.adaptiveDamping > 0) {
-    ws.lambdaNow = options.adaptiveDamping * ws.errorNorm;
-    ws.trace.layers!.adaptiveLambda = ws.lambdaNow;
-  } else ws.lambdaNow = options.lambda;
 }
 
 /**

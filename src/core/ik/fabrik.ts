@@ -113,7 +113,7 @@ import { JointKind, type Skeleton } from '../chain/skeleton';
 import { multiplyRigid } from '../math/transform';
 import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '../math/quaternion';
 import { maxOrientationError, recordDistance } from './goals';
-import { leaveSaddleAfter, type SaddleScratch } from './jacobianCommon';
+import { leaveSaddleAfter, type SaddleScratch } from './layers/saddleEscape';
 import { DEFAULT_OPTIONS, createLayerTrace, resetLayerTrace, type IkProblem, type Solver, type SolverOptions, type StepTrace } from './types';
 import { createExtrapolation, extrapolate, restoreFrames, saveFrames, type Extrapolation } from './layers/extrapolate';
 import { createLectureFabrik, lectureFabrikStep, lectureFabrikSupport, type LectureFabrik } from './lecture/fabrik';

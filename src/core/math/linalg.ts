@@ -820,3 +820,52 @@ export function manipulability(sigma: ArrayLike<number>, m = sigma.length, n = s
   for (let i = 0; i < sigma.length; i++) w *= sigma[i];
   return w;
 }
+
+/**
+ * Eigenvalues of the symmetric m×m matrix A (row-major; destroyed), written into out[0..m) in
+ * descending order, negative rounding residues set to 0. Cyclic Jacobi [Golub & Van Loan, "Matrix
+ * Computations", §8.5]: rotate away each off-diagonal entry in turn, a_pq → 0, with
+ *   ζ = (a_qq − a_pp) / (2 a_pq),  t = sign(ζ) / (|ζ| + √(1 + ζ²)),  c = 1/√(1 + t²),  s = t c,
+ * until the off-diagonal part is negligible (a few sweeps for m ≤ 6). Values only, no vectors.
+ */
+export function symmetricEigenvalues(A: Float64Array, m: number, out: Float64Array): Float64Array {
+  let diag2 = 0;
+  for (let i = 0; i < m; i++) diag2 += A[i * m + i] * A[i * m + i];
+  for (let sweep = 0; sweep < 30; sweep++) {
+    let off2 = 0;
+    for (let p = 0; p < m; p++) for (let q = p + 1; q < m; q++) off2 += A[p * m + q] * A[p * m + q];
+    if (!(off2 > 1e-30 * diag2)) break;
+    for (let p = 0; p < m - 1; p++) {
+      for (let q = p + 1; q < m; q++) {
+        const apq = A[p * m + q];
+        if (apq === 0) continue;
+        const zeta = (A[q * m + q] - A[p * m + p]) / (2 * apq);
+        const t = (zeta >= 0 ? 1 : -1) / (Math.abs(zeta) + Math.sqrt(1 + zeta * zeta));
+        const c = 1 / Math.sqrt(1 + t * t);
+        const sn = t * c;
+        // A ← Gᵀ A G on rows and columns p, q
+        for (let k = 0; k < m; k++) {
+          const akp = A[k * m + p], akq = A[k * m + q];
+          A[k * m + p] = c * akp - sn * akq;
+          A[k * m + q] = sn * akp + c * akq;
+        }
+        for (let k = 0; k < m; k++) {
+          const apk = A[p * m + k], aqk = A[q * m + k];
+          A[p * m + k] = c * apk - sn * aqk;
+          A[q * m + k] = sn * apk + c * aqk;
+        }
+        A[p * m + q] = 0;
+        A[q * m + p] = 0;
+      }
+    }
+  }
+  for (let i = 0; i < m; i++) out[i] = Math.max(0, A[i * m + i]);
+  // insertion sort, descending
+  for (let i = 1; i < m; i++) {
+    const x = out[i];
+    let j = i - 1;
+    while (j >= 0 && out[j] < x) { out[j + 1] = out[j]; j--; }
+    out[j + 1] = x;
+  }
+  return out;
+}

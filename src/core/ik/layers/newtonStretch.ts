@@ -56,10 +56,10 @@
  * The trace says which step was taken: trace.jacobian.newton (true for a Newton step) and
  * trace.jacobian.mu (its μ; 0 otherwise), set on every step (jacobianCommon.ts completeTrace).
  */
-import { JointKind, VariableUnit } from '../chain/skeleton';
-import { mulJt } from '../math/linalg';
-import type { JacobianWorkspace } from './jacobianCommon';
-import { stepRadius, type IkProblem, type SolverOptions } from './types';
+import { JointKind, VariableUnit } from '../../chain/skeleton';
+import { mulJt } from '../../math/linalg';
+import type { JacobianWorkspace } from '../jacobianCommon';
+import { stepRadius, type IkProblem, type SolverOptions } from '../types';
 
 /**
  * What a Newton step needs for one position goal (built once per problem when it applies, see
