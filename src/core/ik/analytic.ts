@@ -277,6 +277,10 @@ export function twoBoneIK(root: Vec3Like, l1: number, l2: number, target: Vec3Li
   const b = sideScratch;
   const along = px * d[0] + py * d[1] + pz * d[2];
   let bx = px - along * d[0], by = py - along * d[1], bz = pz - along * d[2];
+  // once more (Gram–Schmidt twice): with the pole nearly on the line root–target the difference above
+  // cancels, and what is left was ⟂ d̂ only to about 1e-8, which bent the second bone by 1e-8 of its length
+  const again = bx * d[0] + by * d[1] + bz * d[2];
+  bx -= again * d[0]; by -= again * d[1]; bz -= again * d[2];
   const bn = Math.hypot(bx, by, bz);
   if (bn > 1e-9 * Math.max(pn, scale)) { b[0] = bx / bn; b[1] = by / bn; b[2] = bz / bn; }
   else stablePerpendicular(b, d[0], d[1], d[2]);
