@@ -4,7 +4,29 @@
  * (../ccd.ts).
  */
 import { JointKind, type Skeleton } from '../../chain/skeleton';
+import { choleskySubstitute, mulJ, mulJt } from '../../math/linalg';
+import type { JacobianWorkspace } from '../jacobianCommon';
 import type { IkProblem } from '../types';
+
+/**
+ * DLS's part (../dls.ts). A secondary task in the null space of the goals' Jacobian (Liégeois 1977,
+ * "Automatic supervisory control of the configuration and behavior of multibody mechanisms", IEEE
+ * SMC 7; Maciejewski & Klein 1985, "Obstacle avoidance for kinematically redundant manipulators in
+ * dynamically varying environments", IJRR 4(3)):
+ *
+ *   Δθ = Δθ_goal + (I − J_λ† J) z,   J_λ† = Jᵀ (J Jᵀ + λ² I)⁻¹   (the same factor as the goal step)
+ *
+ * For every link segment closer than a margin (OBSTACLE_MARGIN · L) to a sphere's surface, x its point
+ * nearest the centre c, n̂ = (x − c)/|x − c| and d its depth into the margin: z gets the smallest joint
+ * motion that moves x outward by d, z += jᵀ d / |j|², with j = n̂ᵀ ∂x/∂θ (one row of x's Jacobian).
+ * Projected, z only uses the freedom the goals leave (a redundant chain bends around the sphere while
+ * the effector keeps its course). Where there is no such freedom the goal would still drag a link
+ * through, so the step is also checked: if after it some link goes deeper into a sphere than before
+ * (or into one at all), it is retried with more damping, like a step that does not lower the error
+ * (raiseDamping; a large λ leaves mostly z, which moves the links out), and otherwise not taken. A
+ * link that starts clear therefore never enters a sphere; where the goal leaves no way round, the
+ * chain stops at the obstacle instead (this avoidance is local: it does not plan a path).
+ */
 
 /**
  * The links as segments, each rigidly attached to one joint's moved frame: for every joint j with a
@@ -120,4 +142,70 @@ export function segmentPointDistance(ends: Float64Array, cx: number, cy: number,
   if (closest) { closest[0] = x; closest[1] = y; closest[2] = z; }
   const dx = x - cx, dy = y - cy, dz = z - cz;
   return Math.sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+/** Obstacles are felt within this distance of a sphere's surface, as a fraction of the chain's reach L. */
+export const OBSTACLE_MARGIN = 0.05;
+
+/** What DLS's obstacle task reads and writes of its workspace. */
+export interface ObstacleTaskWorkspace extends JacobianWorkspace {
+  readonly segments: LinkSegments;
+  /** scratch: a segment's two ends, the closest point, one point-Jacobian row, the secondary task z */
+  readonly ends: Float64Array;
+  readonly closest: Float64Array;
+  readonly pointRow: Float64Array;
+  readonly z: Float64Array;
+  /** this step's bound on the deepest penetration (0, or the current depth if a link is already inside) */
+  allowedPenetration: number;
+}
+
+/**
+ * The obstacle term (I − J_λ† J) z added to ws.dq (see the header). Needs the factor left by
+ * dlsDirection. Returns how many segment–sphere pairs were within the margin.
+ */
+export function addObstacleTask(problem: IkProblem, ws: ObstacleTaskWorkspace): number {
+  const sk = problem.skeleton;
+  const { z, pointRow, ends, closest, segments, blocked, n, m } = ws;
+  const margin = OBSTACLE_MARGIN * ws.reach;
+  z.fill(0);
+  let active = 0;
+  for (let o = 0; o < problem.obstacles.length; o++) {
+    const { center, radius } = problem.obstacles[o];
+    for (let s = 0; s < segments.count; s++) {
+      segmentEnds(sk, segments, s, ends);
+      const dist = segmentPointDistance(ends, center[0], center[1], center[2], closest);
+      const depth = margin - (dist - radius); // how far inside the margin, metres
+      if (depth <= 0 || dist < 1e-12) continue;
+      active++;
+      // n̂ = (x − c) / |x − c|, outward; j = n̂ᵀ ∂x/∂θ
+      const nx = (closest[0] - center[0]) / dist, ny = (closest[1] - center[1]) / dist, nz = (closest[2] - center[2]) / dist;
+      pointJacobianRow(sk, segments.link[s], closest[0], closest[1], closest[2], nx, ny, nz, pointRow);
+      let jj = 0;
+      for (let v = 0; v < n; v++) {
+        if (blocked[v]) pointRow[v] = 0;
+        jj += pointRow[v] * pointRow[v];
+      }
+      if (jj < 1e-24) continue;
+      // z += jᵀ d / |j|²: the least joint motion that moves x out by d
+      const k = depth / jj;
+      for (let v = 0; v < n; v++) z[v] += k * pointRow[v];
+    }
+  }
+  if (active === 0) return 0;
+  // (I − J_λ† J) z = z − Jᵀ (J Jᵀ + λ² I)⁻¹ J z
+  const w = ws.rowScratch2;
+  mulJ(w, ws.J, z, m, n); // J z
+  choleskySubstitute(w, ws.factor, w, m); // (J Jᵀ + λ² I)⁻¹ J z
+  mulJt(ws.colScratch, ws.J, w, m, n); // Jᵀ (…)
+  for (let v = 0; v < n; v++) ws.dq[v] += z[v] - ws.colScratch[v];
+  return active;
+}
+
+/**
+ * The obstacle test a step must pass (finishJacobianStep halves the step until it does): no link
+ * deeper into a sphere than before the step, and none inside one if all were clear.
+ */
+export function obstaclesRespected(problem: IkProblem, workspace: JacobianWorkspace): boolean {
+  const ws = workspace as ObstacleTaskWorkspace;
+  return deepestPenetration(problem, ws.segments, ws.ends) <= ws.allowedPenetration;
 }
