@@ -51,25 +51,10 @@ import { DEFAULT_OPTIONS, resetLayerTrace, type IkProblem, type Obstacle, type S
 import { lectureCcdSweep } from './lecture/ccd';
 import { extrapolate } from './layers/extrapolate';
 import { lectureStepFor } from './registry';
-import { Direction, Update, createCcdWorkspace, ensureUpdates, hasOrientation, loadGoals, recordOrientation, type CcdWorkspace } from './ccdWorkspace';
+import { Direction, Update, type CcdScratch, createCcdWorkspace, ensureUpdates, hasOrientation, loadGoals, recordOrientation, type CcdWorkspace } from './ccdWorkspace';
 
 export { ccdUpdateCount, createCcdWorkspace, type CcdWorkspace } from './ccdWorkspace';
 
-/** Scratch for the spherical joints' quaternions (x, y, z, w ×3), at module scope: no allocation. */
-const quat = /* @__PURE__ */ new Float64Array(12);
-/** Scratch of a ball joint's update: the rotation vector (0..2), its unit world axis (3..5), the local increment (6..8). */
-const motion = /* @__PURE__ */ new Float64Array(9);
-/**
- * The update being made: its pivot o (0..2) and unit world axis a (3..5); for the look-ahead, the
- * later joint's pivot (6..8) and axis (9..11) and a goal vector d (12..14); the turn (15, radians) and
- * slide (16, metres) finally made. The hot helpers read their
- * vectors here rather than as number arguments: a number passed to a function the engine does not
- * inline is boxed on the heap, which would allocate at every joint of every sweep. (For the same reason
- * lengths are √(x² + y² + z²), not Math.hypot, which allocates in V8.)
- */
-const frame = /* @__PURE__ */ new Float64Array(20);
-/** frame[17], frame[18]: cos and sin of the turn chosen, known without trigonometry when frame[19] = 1 (see moveBelow). */
-const COS = 17, SIN = 18, TRIG = 19;
 
 
 /**
@@ -88,6 +73,7 @@ export function ccdPartialSweep(problem: IkProblem, workspace: CcdWorkspace, opt
 
 /** The enhanced sweep: the lecture's rule with the layers the options switch on (see the top). */
 export function enhancedCcdSweep(problem: IkProblem, workspace: CcdWorkspace, options: SolverOptions, count: number, from = 0): StepTrace {
+  const sc = workspace.scratch;
   const ws = workspace, sk = problem.skeleton;
   ensureUpdates(problem, ws);
   // limits hold before the sweep (q may have been set by hand); forward() only if something moved
@@ -128,7 +114,7 @@ export function enhancedCcdSweep(problem: IkProblem, workspace: CcdWorkspace, op
     sweepError(problem, ws, 0);
     for (let u = start; u < ws.updateCount; u++) updateJoint(problem, ws, options, u);
     sweepError(problem, ws, 1);
-    if (!(sweepErrors[1] <= sweepErrors[0])) { ws.plain = true; layers.lookaheadDropped = true; }
+    if (!(sc.sweepAfter <= sc.sweepBefore)) { ws.plain = true; layers.lookaheadDropped = true; }
     done = !ws.plain && end === ws.updateCount;
     if (!done) { sk.q.set(ws.qStart); loadGoals(problem, ws); layers.lookaheadUpdates = 0; layers.wrapped = 0; layers.betterEnd = 0; layers.obstacleCuts = 0; }
   }
@@ -195,22 +181,24 @@ function resetCarried(ws: CcdWorkspace): void {
 
 /** frame[0..6) (a pivot and an axis from the last forward()) ← carried by the motion made so far. */
 function carryFrame(ws: CcdWorkspace): void {
+  const sc = ws.scratch;
   const M = ws.carried;
-  const ox = frame[0], oy = frame[1], oz = frame[2], ax = frame[3], ay = frame[4], az = frame[5];
-  frame[0] = M[0] * ox + M[3] * oy + M[6] * oz + M[9];
-  frame[1] = M[1] * ox + M[4] * oy + M[7] * oz + M[10];
-  frame[2] = M[2] * ox + M[5] * oy + M[8] * oz + M[11];
-  frame[3] = M[0] * ax + M[3] * ay + M[6] * az;
-  frame[4] = M[1] * ax + M[4] * ay + M[7] * az;
-  frame[5] = M[2] * ax + M[5] * ay + M[8] * az;
+  const ox = sc.pivot[0], oy = sc.pivot[1], oz = sc.pivot[2], ax = sc.axis[0], ay = sc.axis[1], az = sc.axis[2];
+  sc.pivot[0] = M[0] * ox + M[3] * oy + M[6] * oz + M[9];
+  sc.pivot[1] = M[1] * ox + M[4] * oy + M[7] * oz + M[10];
+  sc.pivot[2] = M[2] * ox + M[5] * oy + M[8] * oz + M[11];
+  sc.axis[0] = M[0] * ax + M[3] * ay + M[6] * az;
+  sc.axis[1] = M[1] * ax + M[4] * ay + M[7] * az;
+  sc.axis[2] = M[2] * ax + M[5] * ay + M[8] * az;
 }
 
 /** carried ← (the update just made, in `frame`) ∘ carried. */
 function composeCarried(ws: CcdWorkspace): void {
-  const angle = frame[15], slide = frame[16];
+  const sc = ws.scratch;
+  const angle = sc.turn, slide = sc.slide;
   if (angle === 0 && slide === 0) return;
-  const ox = frame[0], oy = frame[1], oz = frame[2], ax = frame[3], ay = frame[4], az = frame[5];
-  const c = frame[TRIG] === 1 ? frame[COS] : Math.cos(angle), s = frame[TRIG] === 1 ? frame[SIN] : Math.sin(angle), M = ws.carried;
+  const ox = sc.pivot[0], oy = sc.pivot[1], oz = sc.pivot[2], ax = sc.axis[0], ay = sc.axis[1], az = sc.axis[2];
+  const c = sc.trig ? sc.cos : Math.cos(angle), s = sc.trig ? sc.sin : Math.sin(angle), M = ws.carried;
   // each column of the rotation turns about a; the translation is a point: turned about the pivot, then slid
   // (Rodrigues' formula, as movePoint; written out so that no double is passed to a call)
   for (let k = 0; k < 12; k += 3) {
@@ -223,14 +211,13 @@ function composeCarried(ws: CcdWorkspace): void {
   }
 }
 
-/** The sweep's error before (0) and after (1) the look-ahead sweep (a typed array keeps them unboxed). */
-const sweepErrors = /* @__PURE__ */ new Float64Array(2);
 
 /**
  * sweepErrors[slot] ← Σ w_p|p − t|² + Σ w_o Σ_c |u_c − g_c|² over the goals, from the sweep's effector
  * positions and axes.
  */
 function sweepError(problem: IkProblem, ws: CcdWorkspace, slot: number): void {
+  const sc = ws.scratch;
   let sum = 0;
   for (let g = 0; g < problem.goals.length; g++) {
     const goal = problem.goals[g], t = goal.position, P = ws.effector, U = ws.effectorAxes;
@@ -240,7 +227,7 @@ function sweepError(problem: IkProblem, ws: CcdWorkspace, slot: number): void {
       for (let c = 0; c < 3; c++) sum += goal.orientationWeight * ((U[9 * g + 3 * c] - R[c]) ** 2 + (U[9 * g + 3 * c + 1] - R[3 + c]) ** 2 + (U[9 * g + 3 * c + 2] - R[6 + c]) ** 2);
     }
   }
-  sweepErrors[slot] = sum;
+  if (slot === 0) sc.sweepBefore = sum; else sc.sweepAfter = sum;
 }
 
 /** Obstacles only: copies every joint's and effector's world origin from the frames. */
@@ -254,21 +241,12 @@ function loadPoints(sk: Skeleton, ws: CcdWorkspace): void {
   for (let k = 0; k < sk.effectorCount; k++) for (let r = 0; r < 3; r++) ws.effectorOrigin[3 * k + r] = sk.effectorFrame[16 * k + 12 + r];
 }
 
-/** The sums of one update, filled by `accumulate`. */
-interface Sums {
-  /** the hinge terms: the error is const − 2(C cos θ + S sin θ) */
-  C: number; S: number;
-  /** the slide terms: W = Σ w, A = Σ w a·(t − p) */
-  W: number; A: number;
-  /** the first goal this joint moves (for the trace), or −1 */
-  first: number;
-}
-const sums: Sums = { C: 0, S: 0, W: 0, A: 0, first: -1 };
 
 /** Fills `sums` for joint i with pivot o and unit world axis a (from `frame`), over the goals that i moves. */
-function accumulate(problem: IkProblem, ws: CcdWorkspace, i: number): Sums {
+function accumulate(problem: IkProblem, ws: CcdWorkspace, i: number): CcdWorkspace['sums'] {
+  const sc = ws.scratch;
   const sk = problem.skeleton, nJ = sk.jointCount, P = ws.effector, U = ws.effectorAxes;
-  const ox = frame[0], oy = frame[1], oz = frame[2], ax = frame[3], ay = frame[4], az = frame[5];
+  const ox = sc.pivot[0], oy = sc.pivot[1], oz = sc.pivot[2], ax = sc.axis[0], ay = sc.axis[1], az = sc.axis[2];
   let C = 0, S = 0, W = 0, A = 0, first = -1;
   for (let g = 0; g < problem.goals.length; g++) {
     const goal = problem.goals[g];
@@ -299,18 +277,20 @@ function accumulate(problem: IkProblem, ws: CcdWorkspace, i: number): Sums {
       }
     }
   }
+  const sums = ws.sums;
   sums.C = C; sums.S = S; sums.W = W; sums.A = A; sums.first = first;
   return sums;
 }
 
 /** One joint update u of the sweep: choose the change, limit it, apply it, record it. */
 function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions, u: number): void {
+  const sc = ws.scratch;
   const sk = problem.skeleton;
   const i = ws.updateJoint[u], v = ws.updateVariable[u], kind = ws.updateKind[u] as Update;
   const F = sk.jointFrame, L = sk.linkFrame, f = 16 * i;
   const rec = ws.substeps[u];
   rec.clampedByDamping = false; rec.clampedByLimit = false; rec.clampedByObstacle = false;
-  frame[TRIG] = 0;
+  sc.trig = false;
 
   // the direction in the joint's frame, then in the world (the joint frame's rotation; a joint's own
   // rotation about its axis leaves the axis unchanged)
@@ -324,8 +304,8 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
   const pivotFrame = kind === Update.Ball || (kind === Update.Hinge && sk.kind[i] === JointKind.Planar) ? L : F;
   let ox = pivotFrame[f + 12], oy = pivotFrame[f + 13], oz = pivotFrame[f + 14];
 
-  frame[0] = ox; frame[1] = oy; frame[2] = oz; frame[3] = ax; frame[4] = ay; frame[5] = az;
-  if (ws.reverse) { carryFrame(ws); ox = frame[0]; oy = frame[1]; oz = frame[2]; ax = frame[3]; ay = frame[4]; az = frame[5]; }
+  sc.pivot[0] = ox; sc.pivot[1] = oy; sc.pivot[2] = oz; sc.axis[0] = ax; sc.axis[1] = ay; sc.axis[2] = az;
+  if (ws.reverse) { carryFrame(ws); ox = sc.pivot[0]; oy = sc.pivot[1]; oz = sc.pivot[2]; ax = sc.axis[0]; ay = sc.axis[1]; az = sc.axis[2]; }
   const s = accumulate(problem, ws, i);
   const g = s.first;
   rec.pivot[0] = ox; rec.pivot[1] = oy; rec.pivot[2] = oz;
@@ -339,17 +319,17 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
 
   if (kind === Update.Hinge || kind === Update.Screw) {
     const h = kind === Update.Screw ? sk.pitch[i] : 0;
-    lookaheadObjective = false;
-    objective[K.C] = s.C; objective[K.S] = s.S; objective[K.W] = s.W; objective[K.A] = s.A; objective[K.h] = h;
+    sc.lookahead = false;
+    sc.objective[K.C] = s.C; sc.objective[K.S] = s.S; sc.objective[K.W] = s.W; sc.objective[K.A] = s.A; sc.objective[K.h] = h;
     // plain CCD: θ = atan2(S, C), the signed angle from r⊥ to d⊥ (atan2(0, 0) = 0: no turn)
     let desired = Math.atan2(s.S, s.C);
     // its cosine and sine are C/√(C² + S²) and S/√(C² + S²): moveBelow needs no trigonometry
     const hyp = Math.sqrt(s.C * s.C + s.S * s.S);
-    if (hyp > 0) { frame[COS] = s.C / hyp; frame[SIN] = s.S / hyp; frame[TRIG] = 1; }
-    if (h !== 0) { scalars[Out.x] = desired; refineScrew(); desired = scalars[Out.screw]; }
+    if (hyp > 0) { sc.cos = s.C / hyp; sc.sin = s.S / hyp; sc.trig = true; }
+    if (h !== 0) { sc.x = desired; refineScrew(sc); desired = sc.screw; }
     else {
       const pu = lookaheadUpdate(problem, ws, u);
-      if (pu >= 0) { lookaheadTurn(problem, ws, u, pu); desired = newtonState[2]; ws.trace.layers!.lookaheadUpdates++; }
+      if (pu >= 0) { lookaheadTurn(problem, ws, u, pu); desired = sc.iterate; ws.trace.layers!.lookaheadUpdates++; }
     }
     rec.desired = desired;
     let turn = desired * overshoot;
@@ -357,12 +337,12 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
     // the allowed turns: inside the limits and within the damping
     const a = Math.max(lo - q[v], -damping), b = Math.min(hi - q[v], damping);
     if (!(turn >= a && turn <= b)) {
-      scalars[Out.turn] = turn; scalars[Out.lo] = a; scalars[Out.hi] = b;
+      sc.wanted = turn; sc.lo = a; sc.hi = b;
       if (ws.wrap) {
         // the limit-wrap layer: the same turn ± 2π, else the better end of the range
-        if (limitTurn(h === 0)) rec.clampedByLimit = true; else ws.trace.layers!.wrapped++;
-        if (rec.clampedByLimit && scalars[Out.limited] !== (turn < a ? a : b)) ws.trace.layers!.betterEnd++;
-        turn = scalars[Out.limited];
+        if (limitTurn(sc, h === 0)) rec.clampedByLimit = true; else ws.trace.layers!.wrapped++;
+        if (rec.clampedByLimit && sc.limited !== (turn < a ? a : b)) ws.trace.layers!.betterEnd++;
+        turn = sc.limited;
       } else {
         // the lecture: the limits clamp the value
         turn = turn < a ? a : b;
@@ -370,7 +350,7 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
       }
     }
     angle = turn; slide = h * turn;
-    if (turn !== desired || h !== 0) frame[TRIG] = 0;
+    if (turn !== desired || h !== 0) sc.trig = false;
   } else if (kind === Update.Slide) {
     // closest point along a: Δ = Σ w a·(t − p) / Σ w
     const desired = s.W > 0 ? s.A / s.W : 0;
@@ -382,18 +362,18 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
   } else {
     // ball: the rotation that best turns every r onto its d (for one goal the shortest arc)
     const desired = bestBallRotation(problem, ws, i);
-    ax = motion[3]; ay = motion[4]; az = motion[5];
+    ax = sc.ballMotion[3]; ay = sc.ballMotion[4]; az = sc.ballMotion[5];
     rec.desired = desired;
     let turn = desired * overshoot;
     if (Math.abs(turn) > damping) { turn = Math.sign(turn) * damping; rec.clampedByDamping = true; }
     // the local increment δ = turn·(Lᵀa), in the joint's moved frame (Skeleton.composeSpherical)
-    motion[6] = turn * (L[f] * ax + L[f + 1] * ay + L[f + 2] * az);
-    motion[7] = turn * (L[f + 4] * ax + L[f + 5] * ay + L[f + 6] * az);
-    motion[8] = turn * (L[f + 8] * ax + L[f + 9] * ay + L[f + 10] * az);
+    sc.ballMotion[6] = turn * (L[f] * ax + L[f + 1] * ay + L[f + 2] * az);
+    sc.ballMotion[7] = turn * (L[f + 4] * ax + L[f + 5] * ay + L[f + 6] * az);
+    sc.ballMotion[8] = turn * (L[f + 8] * ax + L[f + 9] * ay + L[f + 10] * az);
     const ox0 = q[v], oy0 = q[v + 1], oz0 = q[v + 2];
-    if (applyBall(problem, i, ox0, oy0, oz0, motion[6], motion[7], motion[8], 1)) rec.clampedByLimit = true;
-    angle = ballMotion(sk, i, ox0, oy0, oz0);
-    ax = motion[3]; ay = motion[4]; az = motion[5];
+    if (applyBall(problem, i, ox0, oy0, oz0, sc.ballMotion[6], sc.ballMotion[7], sc.ballMotion[8], 1)) rec.clampedByLimit = true;
+    angle = ballMotion(sc, sk, i, ox0, oy0, oz0);
+    ax = sc.ballMotion[3]; ay = sc.ballMotion[4]; az = sc.ballMotion[5];
     if (ws.avoid && angle !== 0) {
       const fraction = obstacleFraction(problem, ws, i, ox, oy, oz, ax, ay, az, angle, 0);
       if (fraction < 1) {
@@ -403,20 +383,20 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
         const k = fraction * angle;
         const kx = L[f] * ax + L[f + 1] * ay + L[f + 2] * az, ky = L[f + 4] * ax + L[f + 5] * ay + L[f + 6] * az, kz = L[f + 8] * ax + L[f + 9] * ay + L[f + 10] * az;
         applyBall(problem, i, ox0, oy0, oz0, k * kx, k * ky, k * kz, 1);
-        angle = ballMotion(sk, i, ox0, oy0, oz0);
-        if (angle !== 0) { ax = motion[3]; ay = motion[4]; az = motion[5]; }
+        angle = ballMotion(sc, sk, i, ox0, oy0, oz0);
+        if (angle !== 0) { ax = sc.ballMotion[3]; ay = sc.ballMotion[4]; az = sc.ballMotion[5]; }
       }
     }
     rec.angle = angle;
     rec.axis[0] = ax; rec.axis[1] = ay; rec.axis[2] = az;
-    frame[3] = ax; frame[4] = ay; frame[5] = az; frame[15] = angle; frame[16] = 0;
+    sc.axis[0] = ax; sc.axis[1] = ay; sc.axis[2] = az; sc.turn = angle; sc.slide = 0;
     moveBelow(problem, ws, i);
     return;
   }
 
   if (ws.avoid && (angle !== 0 || slide !== 0)) {
     const fraction = obstacleFraction(problem, ws, i, ox, oy, oz, ax, ay, az, angle, slide);
-    if (fraction < 1) { angle *= fraction; slide *= fraction; rec.clampedByObstacle = true; frame[TRIG] = 0; ws.trace.layers!.obstacleCuts++; }
+    if (fraction < 1) { angle *= fraction; slide *= fraction; rec.clampedByObstacle = true; sc.trig = false; ws.trace.layers!.obstacleCuts++; }
   }
   // apply, keeping the limits exact despite rounding; the change actually made is what moves the points
   const before = q[v];
@@ -426,7 +406,7 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
   else { angle = after - before; slide = kind === Update.Screw ? sk.pitch[i] * angle : 0; }
   rec.angle = kind === Update.Slide ? slide : angle;
   rec.axis[0] = ax; rec.axis[1] = ay; rec.axis[2] = az;
-  frame[15] = angle; frame[16] = slide;
+  sc.turn = angle; sc.slide = slide;
   moveBelow(problem, ws, i);
   if (ws.reverse) composeCarried(ws);
 }
@@ -438,49 +418,39 @@ function updateJoint(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
 //                      B(x) = B₀ + B₁ cos x + B₂ sin x, D(x) = D₀ + D₁ cos x + D₂ sin x
 // Module-level coefficients (one update at a time), so that evaluating e allocates nothing.
 
-/** The coefficients, by name: objective[K.C] etc. (a typed array keeps the numbers unboxed). */
+/** The coefficients, by name: sc.objective[K.C] etc. (a typed array keeps the numbers unboxed). */
 const K = { C: 0, S: 1, W: 2, A: 3, h: 4, A1: 5, A2: 6, B0: 7, B1: 8, B2: 9, D0: 10, D1: 11, D2: 12 } as const;
-const objective = /* @__PURE__ */ new Float64Array(13);
-/** Whether `objective` holds the look-ahead's coefficients (else the plain ones). */
-let lookaheadObjective = false;
 
-/**
- * The numbers the helpers below take and give: passed here rather than as arguments and return
- * values, because V8 boxes a double passed to or returned from a function it does not inline (16
- * bytes on the heap a call; the limit helpers run too rarely to be inlined).
- */
-const Out = { error: 0, limited: 1, screw: 2, x: 3, turn: 4, lo: 5, hi: 6 } as const;
-const scalars = /* @__PURE__ */ new Float64Array(7);
 
-/** scalars[Out.error] ← e(x) at x = scalars[Out.x]: the error of the update being chosen (up to a constant). */
-function turnError(): void {
-  const x = scalars[Out.x];
-  const o = objective, c = Math.cos(x), s = Math.sin(x);
-  if (!lookaheadObjective) { scalars[Out.error] = -2 * (o[K.C] * c + o[K.S] * s) + o[K.W] * o[K.h] * o[K.h] * x * x - 2 * o[K.h] * o[K.A] * x; return; }
+/** sc.error ← e(x) at x = sc.x: the error of the update being chosen (up to a constant). */
+function turnError(sc: CcdScratch): void {
+  const x = sc.x;
+  const o = sc.objective, c = Math.cos(x), s = Math.sin(x);
+  if (!sc.lookahead) { sc.error = -2 * (o[K.C] * c + o[K.S] * s) + o[K.W] * o[K.h] * o[K.h] * x * x - 2 * o[K.h] * o[K.A] * x; return; }
   const B = o[K.B0] + o[K.B1] * c + o[K.B2] * s, D = o[K.D0] + o[K.D1] * c + o[K.D2] * s;
-  scalars[Out.error] = o[K.A1] * c + o[K.A2] * s - 2 * Math.sqrt(B * B + D * D);
+  sc.error = o[K.A1] * c + o[K.A2] * s - 2 * Math.sqrt(B * B + D * D);
 }
 
 /**
  * Screw: the error with the coupled slide pitch·x along the axis is minimised by a few Newton steps
  * from the revolute answer (each kept only if it lowers the error).
  */
-/** From θ = scalars[Out.x]; the result in scalars[Out.screw]. */
-function refineScrew(): void {
-  const C = objective[K.C], Sn = objective[K.S], W = objective[K.W], A = objective[K.A], h = objective[K.h];
-  let x = scalars[Out.x];
+/** From θ = sc.x; the result in sc.screw. */
+function refineScrew(sc: CcdScratch): void {
+  const C = sc.objective[K.C], Sn = sc.objective[K.S], W = sc.objective[K.W], A = sc.objective[K.A], h = sc.objective[K.h];
+  let x = sc.x;
   for (let it = 0; it < 4; it++) {
     const g = 2 * (C * Math.sin(x) - Sn * Math.cos(x)) + 2 * W * h * h * x - 2 * h * A;
     const H = 2 * (C * Math.cos(x) + Sn * Math.sin(x)) + 2 * W * h * h;
     if (!(H > 0)) break;
     const next = x - g / H;
-    scalars[Out.x] = next; turnError();
-    const en = scalars[Out.error];
-    scalars[Out.x] = x; turnError();
-    if (!(en < scalars[Out.error])) break;
+    sc.x = next; turnError(sc);
+    const en = sc.error;
+    sc.x = x; turnError(sc);
+    if (!(en < sc.error)) break;
     x = next;
   }
-  scalars[Out.screw] = Number.isFinite(x) ? x : 0;
+  sc.screw = Number.isFinite(x) ? x : 0;
 }
 
 /**
@@ -488,20 +458,20 @@ function refineScrew(): void {
  * inside, else the end of [a, b] with the smaller error (for the plain hinge the error is a sinusoid,
  * so over an interval not containing its minimum the best is an end; an infinite end, no limit on
  * that side, is the clamp of `turn` itself). Reads turn, a and b from scalars[Out.turn, Out.lo,
- * Out.hi]; the result in scalars[Out.limited]; returns true if clamped.
+ * Out.hi]; the result in sc.limited; returns true if clamped.
  */
-function limitTurn(wrap: boolean): boolean {
-  const turn = scalars[Out.turn], a = scalars[Out.lo], b = scalars[Out.hi];
+function limitTurn(sc: CcdScratch, wrap: boolean): boolean {
+  const turn = sc.wanted, a = sc.lo, b = sc.hi;
   const down = turn - 2 * Math.PI, up = turn + 2 * Math.PI;
-  if (wrap && down >= a && down <= b) { scalars[Out.limited] = down; return false; }
-  if (wrap && up >= a && up <= b) { scalars[Out.limited] = up; return false; }
-  if (!Number.isFinite(a)) { scalars[Out.limited] = b; return true; }
-  if (!Number.isFinite(b)) { scalars[Out.limited] = a; return true; }
-  scalars[Out.x] = a; turnError();
-  const ea = scalars[Out.error];
-  scalars[Out.x] = b; turnError();
-  const eb = scalars[Out.error];
-  scalars[Out.limited] = ea === eb ? (turn < a ? a : b) : ea < eb ? a : b;
+  if (wrap && down >= a && down <= b) { sc.limited = down; return false; }
+  if (wrap && up >= a && up <= b) { sc.limited = up; return false; }
+  if (!Number.isFinite(a)) { sc.limited = b; return true; }
+  if (!Number.isFinite(b)) { sc.limited = a; return true; }
+  sc.x = a; turnError(sc);
+  const ea = sc.error;
+  sc.x = b; turnError(sc);
+  const eb = sc.error;
+  sc.limited = ea === eb ? (turn < a ? a : b) : ea < eb ? a : b;
   return true;
 }
 
@@ -589,38 +559,33 @@ function parallelAxes(sk: Skeleton, i: number, j: number): boolean {
   return Math.abs(dot) >= PARALLEL;
 }
 
-/**
- * The look-ahead search's state: the bracket and iterate [lo, hi, x] (x: the result), the best sample
- * and its error. Loop state in a typed array stays unboxed.
- */
-const newtonState = /* @__PURE__ */ new Float64Array(6);
 
 /** Samples of the turn for the look-ahead's search: cos and sin of 8 angles round the circle. */
 const SAMPLES = 8;
 const sampleCos = /* @__PURE__ */ Float64Array.from({ length: SAMPLES }, (_, k) => Math.cos(-Math.PI + (2 * Math.PI * (k + 1)) / SAMPLES));
 /** The sample at turn 0 (−π + 2π(k + 1)/SAMPLES = 0), and the samples' errors. */
 const ZERO = SAMPLES / 2 - 1;
-const sampleError = /* @__PURE__ */ new Float64Array(SAMPLES);
 const sampleSin = /* @__PURE__ */ Float64Array.from({ length: SAMPLES }, (_, k) => Math.sin(-Math.PI + (2 * Math.PI * (k + 1)) / SAMPLES));
 
 /**
  * The look-ahead turn of update u (joint i, pivot o and axis a in `frame`) counting on update pu's
  * joint: fills the look-ahead coefficients of `objective` and leaves the turn minimising e(x), in
- * (−π, π], in newtonState[2].
+ * (−π, π], in sc.iterate.
  */
 function lookaheadTurn(problem: IkProblem, ws: CcdWorkspace, u: number, pu: number): void {
+  const sc = ws.scratch;
   const sk = problem.skeleton, nJ = sk.jointCount, F = sk.jointFrame;
   const i = ws.updateJoint[u], p = ws.updateJoint[pu], f = 16 * p;
   // the later joint's pivot and world axis into frame[6..12) (a hinge: revolute, cylindrical θ, or planar φ about its moved origin)
   const Pf = sk.kind[p] === JointKind.Planar ? sk.linkFrame : F;
   const px = Pf[f + 12], py = Pf[f + 13], pz = Pf[f + 14];
   const lx = sk.axis[3 * p], ly = sk.axis[3 * p + 1], lz = sk.axis[3 * p + 2];
-  frame[6] = px; frame[7] = py; frame[8] = pz;
-  frame[9] = F[f] * lx + F[f + 4] * ly + F[f + 8] * lz;
-  frame[10] = F[f + 1] * lx + F[f + 5] * ly + F[f + 9] * lz;
-  frame[11] = F[f + 2] * lx + F[f + 6] * ly + F[f + 10] * lz;
-  const o = objective, st = newtonState;
-  lookaheadObjective = true;
+  sc.partnerPivot[0] = px; sc.partnerPivot[1] = py; sc.partnerPivot[2] = pz;
+  sc.partnerAxis[0] = F[f] * lx + F[f + 4] * ly + F[f + 8] * lz;
+  sc.partnerAxis[1] = F[f + 1] * lx + F[f + 5] * ly + F[f + 9] * lz;
+  sc.partnerAxis[2] = F[f + 2] * lx + F[f + 6] * ly + F[f + 10] * lz;
+  const o = sc.objective;
+  sc.lookahead = true;
   // two parallel hinges and one point goal: closed form. e(x) itself is then needed only if a limit
   // may stop the turn (a range under 2π; with 2π or more the turn ± 2π always fits)
   let count = 0, only = -1;
@@ -634,13 +599,13 @@ function lookaheadTurn(problem: IkProblem, ws: CcdWorkspace, u: number, pu: numb
     if (!sk.moves[e * nJ + p]) continue;
     const t = goal.position, w = goal.positionWeight;
     // d = t − o_p; C_p terms are x·d − (x·a_p)(d·a_p), S_p terms x·(d × a_p)
-    frame[12] = t[0] - px; frame[13] = t[1] - py; frame[14] = t[2] - pz;
-    addCircle(ws.effector, 3 * g, sk.moves[e * nJ + i] === 1, w, true);
+    sc.goal[0] = t[0] - px; sc.goal[1] = t[1] - py; sc.goal[2] = t[2] - pz;
+    addCircle(sc, ws.effector, 3 * g, sk.moves[e * nJ + i] === 1, w, true);
     const R = goal.rotation;
     if (R && goal.orientationWeight > 0) {
       for (let c = 0; c < 3; c++) {
-        frame[12] = R[c]; frame[13] = R[3 + c]; frame[14] = R[6 + c];
-        addCircle(ws.effectorAxes, 9 * g + 3 * c, sk.moves[e * nJ + i] === 1, goal.orientationWeight, false);
+        sc.goal[0] = R[c]; sc.goal[1] = R[3 + c]; sc.goal[2] = R[6 + c];
+        addCircle(sc, ws.effectorAxes, 9 * g + 3 * c, sk.moves[e * nJ + i] === 1, goal.orientationWeight, false);
       }
     }
   }
@@ -650,17 +615,17 @@ function lookaheadTurn(problem: IkProblem, ws: CcdWorkspace, u: number, pu: numb
   for (let k = 0; k < SAMPLES; k++) {
     const c = sampleCos[k], s = sampleSin[k];
     const B = o[K.B0] + o[K.B1] * c + o[K.B2] * s, D = o[K.D0] + o[K.D1] * c + o[K.D2] * s;
-    sampleError[k] = o[K.A1] * c + o[K.A2] * s - 2 * Math.sqrt(B * B + D * D);
+    sc.sampleError[k] = o[K.A1] * c + o[K.A2] * s - 2 * Math.sqrt(B * B + D * D);
   }
   let best = ZERO;
-  for (let k = 0; k < SAMPLES; k++) if (sampleError[k] < sampleError[best]) best = k;
-  st[3] = -Math.PI + (2 * Math.PI * (best + 1)) / SAMPLES; st[4] = sampleError[best]; st[5] = best;
+  for (let k = 0; k < SAMPLES; k++) if (sc.sampleError[k] < sc.sampleError[best]) best = k;
+  sc.best = -Math.PI + (2 * Math.PI * (best + 1)) / SAMPLES; sc.bestError = sc.sampleError[best]; sc.bestIndex = best;
   // Newton starts from the vertex of the parabola through the best sample and its neighbours
-  const em = sampleError[(best + SAMPLES - 1) % SAMPLES], ep = sampleError[(best + 1) % SAMPLES], den = em - 2 * st[4] + ep;
-  st[2] = st[3] + (den > 0 ? (Math.PI / SAMPLES) * (em - ep) / den : 0);
-  refineLookahead();
-  const x = st[2];
-  if (Number.isFinite(x)) st[2] = wrapAngle(x); else { st[2] = 0; frame[TRIG] = 0; }
+  const em = sc.sampleError[(best + SAMPLES - 1) % SAMPLES], ep = sc.sampleError[(best + 1) % SAMPLES], den = em - 2 * sc.bestError + ep;
+  sc.iterate = sc.best + (den > 0 ? (Math.PI / SAMPLES) * (em - ep) / den : 0);
+  refineLookahead(sc);
+  const x = sc.iterate;
+  if (Number.isFinite(x)) sc.iterate = wrapAngle(x); else { sc.iterate = 0; sc.trig = false; }
 }
 
 /**
@@ -669,14 +634,15 @@ function lookaheadTurn(problem: IkProblem, ws: CcdWorkspace, u: number, pu: numb
  * turn is (ρ(x) − |d⊥|)², ρ(x) the effector's distance from p's axis. So this joint makes
  * ρ(x) = |d⊥|, the two-link arm's law of cosines: ρ(x)² = α + β cos x + γ sin x = α + R cos(x − φ)
  * gives x = φ ± arccos((|d⊥|² − α)/R) (the argument clamped to [−1, 1]: out of the pair's reach, the
- * nearest it gets), the smaller turn of the two. Leaves it in newtonState[2] and returns true, or
+ * nearest it gets), the smaller turn of the two. Leaves it in sc.iterate and returns true, or
  * returns false when the case does not apply. (o, a, o_p and b are read from `frame`.)
  */
 function parallelTurn(problem: IkProblem, ws: CcdWorkspace, i: number, g: number): boolean {
+  const sc = ws.scratch;
   const goal = problem.goals[g];
   if ((goal.rotation && goal.orientationWeight > 0) || !problem.skeleton.moves[goal.effector * problem.skeleton.jointCount + i]) return false;
-  const ox = frame[0], oy = frame[1], oz = frame[2], ax = frame[3], ay = frame[4], az = frame[5];
-  const px = frame[6], py = frame[7], pz = frame[8], bx = frame[9], by = frame[10], bz = frame[11];
+  const ox = sc.pivot[0], oy = sc.pivot[1], oz = sc.pivot[2], ax = sc.axis[0], ay = sc.axis[1], az = sc.axis[2];
+  const px = sc.partnerPivot[0], py = sc.partnerPivot[1], pz = sc.partnerPivot[2], bx = sc.partnerAxis[0], by = sc.partnerAxis[1], bz = sc.partnerAxis[2];
   if (!(Math.abs(ax * bx + ay * by + az * bz) >= 1 - 1e-12)) return false;
   const P = ws.effector, t = goal.position;
   // r = e − o = r∥ + x₁; x₁ turns to x₁ cos x + x₂ sin x, x₂ = a × x₁; x₀ = o + r∥ − o_p, less its part along b
@@ -692,19 +658,18 @@ function parallelTurn(problem: IkProblem, ws: CcdWorkspace, i: number, g: number
   const alpha = x0x * x0x + x0y * x0y + x0z * x0z + x1x * x1x + x1y * x1y + x1z * x1z;
   const beta = 2 * (x0x * x1x + x0y * x1y + x0z * x1z), gamma = 2 * (x0x * x2x + x0y * x2y + x0z * x2z);
   const R = Math.sqrt(beta * beta + gamma * gamma);
-  const st = newtonState;
-  frame[TRIG] = 0;
-  if (!(R > 1e-300)) { st[2] = 0; return true; }
+    sc.trig = false;
+  if (!(R > 1e-300)) { sc.iterate = 0; return true; }
   const phi = Math.atan2(gamma, beta), k = (dd - alpha) / R;
   const cd = k >= 1 ? 1 : k <= -1 ? -1 : k, delta = Math.acos(cd);
   const plus = wrapAngle(phi + delta), minus = wrapAngle(phi - delta);
   const useMinus = Math.abs(minus) < Math.abs(plus);
-  st[2] = useMinus ? minus : plus;
+  sc.iterate = useMinus ? minus : plus;
   // its cosine and sine by the angle sum (cos φ = β/R, sin φ = γ/R, sin δ = √(1 − cos²δ) ≥ 0): moveBelow needs no trigonometry
   const cp = beta / R, sp = gamma / R, sd = Math.sqrt(1 - cd * cd);
-  frame[COS] = useMinus ? cp * cd + sp * sd : cp * cd - sp * sd;
-  frame[SIN] = useMinus ? sp * cd - cp * sd : sp * cd + cp * sd;
-  frame[TRIG] = 1;
+  sc.cos = useMinus ? cp * cd + sp * sd : cp * cd - sp * sd;
+  sc.sin = useMinus ? sp * cd - cp * sd : sp * cd + cp * sd;
+  sc.trig = true;
   return true;
 }
 
@@ -723,13 +688,13 @@ function wrapAngle(x: number): number {
 const NEWTON_STEPS = 40;
 
 /**
- * Newton steps on e′(x) = 0 from newtonState[2] (near the best sample newtonState[3]), kept inside the bracket of its
+ * Newton steps on e′(x) = 0 from sc.iterate (near the best sample sc.best), kept inside the bracket of its
  * neighbours and bisecting on the sign of e′ when Newton would leave it (Numerical Recipes' "rtsafe");
- * the result in newtonState[2]: the last iterate, or the sample itself if that did not lower e.
+ * the result in sc.iterate: the last iterate, or the sample itself if that did not lower e.
  */
-function refineLookahead(): void {
-  const o = objective, st = newtonState, best = st[3];
-  st[0] = best - (2 * Math.PI) / SAMPLES; st[1] = best + (2 * Math.PI) / SAMPLES;
+function refineLookahead(sc: CcdScratch): void {
+  const o = sc.objective, best = sc.best;
+  sc.bracketLo = best - (2 * Math.PI) / SAMPLES; sc.bracketHi = best + (2 * Math.PI) / SAMPLES;
   // e′ is known only to about 1e-16 of the coefficients' size: below 1e-13 of it, it is rounding
   // noise (the minimum is found, or e is flat and any turn near here is as good)
   const noise = 1e-13 * (Math.abs(o[K.A1]) + Math.abs(o[K.A2]) + 2 * (Math.abs(o[K.B0]) + Math.abs(o[K.B1]) + Math.abs(o[K.B2]) + Math.abs(o[K.D0]) + Math.abs(o[K.D1]) + Math.abs(o[K.D2])));
@@ -738,9 +703,9 @@ function refineLookahead(): void {
   let xb = best, eb = Infinity, cb = 1, sb = 0;
   // the iterate's cosine and sine: from Math.cos and Math.sin at the start and after a large step,
   // else turned on by the step (the angle-sum formulas, turn's series: no trigonometry)
-  let c = Math.cos(st[2]), s = Math.sin(st[2]);
+  let c = Math.cos(sc.iterate), s = Math.sin(sc.iterate);
   for (let it = 0; it < NEWTON_STEPS; it++) {
-    const x = st[2];
+    const x = sc.iterate;
     const b1 = o[K.B1], b2 = o[K.B2], d1 = o[K.D1], d2 = o[K.D2], a1 = o[K.A1], a2 = o[K.A2];
     const B = o[K.B0] + b1 * c + b2 * s, D = o[K.D0] + d1 * c + d2 * s;
     const Bp = -b1 * s + b2 * c, Dp = -d1 * s + d2 * c; // B′, D′
@@ -754,11 +719,11 @@ function refineLookahead(): void {
     const g2 = -a1 * c - a2 * s - 2 * ((Bp * Bp + B * Bpp + Dp * Dp + D * Dpp) / rho - (m * m) / (rho * rho * rho)); // e″
     if (Math.abs(g1) <= noise) break;
     // the minimum is downhill: shrink the bracket, then Newton's step if it stays inside, else bisect
-    if (g1 > 0) st[1] = x; else st[0] = x;
-    const lo = st[0], hi = st[1], newton = x - g1 / g2;
+    if (g1 > 0) sc.bracketHi = x; else sc.bracketLo = x;
+    const lo = sc.bracketLo, hi = sc.bracketHi, newton = x - g1 / g2;
     const isNewton = g2 > 0 && newton > lo && newton < hi;
     const next = isNewton ? newton : 0.5 * (lo + hi);
-    st[2] = next;
+    sc.iterate = next;
     const step = next - x;
     if (Math.abs(step) < 1e-13) break;
     if (Math.abs(step) < 0.05) {
@@ -774,8 +739,8 @@ function refineLookahead(): void {
     } else { c = Math.cos(next); s = Math.sin(next); }
   }
   // the last iterate, unless the best sample is better; with its cosine and sine for moveBelow
-  if (eb <= st[4]) { st[2] = xb; frame[COS] = cb; frame[SIN] = sb; } else { st[2] = best; frame[COS] = sampleCos[st[5]]; frame[SIN] = sampleSin[st[5]]; }
-  frame[TRIG] = 1;
+  if (eb <= sc.bestError) { sc.iterate = xb; sc.cos = cb; sc.sin = sb; } else { sc.iterate = best; sc.cos = sampleCos[sc.bestIndex]; sc.sin = sampleSin[sc.bestIndex]; }
+  sc.trig = true;
 }
 
 /**
@@ -785,11 +750,11 @@ function refineLookahead(): void {
  * joint's pivot o and axis a; otherwise it is the constant x₀. Its goal is d (relative to o_p for a
  * point), the parent's axis b, the weight w. (o, a, o_p, b and d are read from `frame`.)
  */
-function addCircle(P: Float64Array, at: number, turns: boolean, w: number, isPoint: boolean): void {
-  const o = objective;
-  const ox = frame[0], oy = frame[1], oz = frame[2], ax = frame[3], ay = frame[4], az = frame[5];
-  const px = frame[6], py = frame[7], pz = frame[8], bx = frame[9], by = frame[10], bz = frame[11];
-  const dx = frame[12], dy = frame[13], dz = frame[14];
+function addCircle(sc: CcdScratch, P: Float64Array, at: number, turns: boolean, w: number, isPoint: boolean): void {
+  const o = sc.objective;
+  const ox = sc.pivot[0], oy = sc.pivot[1], oz = sc.pivot[2], ax = sc.axis[0], ay = sc.axis[1], az = sc.axis[2];
+  const px = sc.partnerPivot[0], py = sc.partnerPivot[1], pz = sc.partnerPivot[2], bx = sc.partnerAxis[0], by = sc.partnerAxis[1], bz = sc.partnerAxis[2];
+  const dx = sc.goal[0], dy = sc.goal[1], dz = sc.goal[2];
   // r relative to this joint's pivot (a direction: itself)
   const rx = isPoint ? P[at] - ox : P[at], ry = isPoint ? P[at + 1] - oy : P[at + 1], rz = isPoint ? P[at + 2] - oz : P[at + 2];
   let x0x: number, x0y: number, x0z: number, x1x = 0, x1y = 0, x1z = 0, x2x = 0, x2y = 0, x2z = 0;
@@ -824,10 +789,11 @@ function addCircle(P: Float64Array, at: number, turns: boolean, w: number, isPoi
  * Ball joint i with pivot o: the rotation W minimising Σ wₖ|W rₖ − dₖ|² (+ the orientation terms), by
  * repeated turns about the torque axis n = Σ wₖ (W rₖ) × dₖ, each by its best angle (the hinge rule
  * about n). For one goal the first turn is the shortest arc from r to d and the next finds n = 0.
- * Writes W's unit world axis into motion[3..5] and returns its angle (radians, ≥ 0).
+ * Writes W's unit world axis into sc.ballMotion[3..5] and returns its angle (radians, ≥ 0).
  */
 function bestBallRotation(problem: IkProblem, ws: CcdWorkspace, i: number): number {
-  const ox = frame[0], oy = frame[1], oz = frame[2];
+  const sc = ws.scratch;
+  const ox = sc.pivot[0], oy = sc.pivot[1], oz = sc.pivot[2];
   const sk = problem.skeleton, nJ = sk.jointCount, goals = problem.goals;
   const R = ws.ballVectors, P = ws.effector, U = ws.effectorAxes;
   // copies of r = p − o and of the effector axes, turned by W as it grows
@@ -835,7 +801,7 @@ function bestBallRotation(problem: IkProblem, ws: CcdWorkspace, i: number): numb
     R[12 * g] = P[3 * g] - ox; R[12 * g + 1] = P[3 * g + 1] - oy; R[12 * g + 2] = P[3 * g + 2] - oz;
     for (let k = 0; k < 9; k++) R[12 * g + 3 + k] = U[9 * g + k];
   }
-  quat[8] = 0; quat[9] = 0; quat[10] = 0; quat[11] = 1; // W = identity
+  sc.quat[8] = 0; sc.quat[9] = 0; sc.quat[10] = 0; sc.quat[11] = 1; // W = identity
   for (let it = 0; it < 8; it++) {
     let nx = 0, ny = 0, nz = 0;
     for (let g = 0; g < goals.length; g++) {
@@ -861,13 +827,13 @@ function bestBallRotation(problem: IkProblem, ws: CcdWorkspace, i: number): numb
       const goal = goals[g];
       if (!sk.moves[goal.effector * nJ + i]) continue;
       const t = goal.position, b = 12 * g;
-      const hs = hingeSums(R, b, t[0] - ox, t[1] - oy, t[2] - oz, ax, ay, az);
-      C += goal.positionWeight * hs; S += goal.positionWeight * hingeS[0];
+      const hs = hingeSums(sc, R, b, t[0] - ox, t[1] - oy, t[2] - oz, ax, ay, az);
+      C += goal.positionWeight * hs; S += goal.positionWeight * sc.hingeS;
       const G = goal.rotation;
       if (G && goal.orientationWeight > 0) {
         for (let c = 0; c < 3; c++) {
-          const hc = hingeSums(R, b + 3 + 3 * c, G[c], G[3 + c], G[6 + c], ax, ay, az);
-          C += goal.orientationWeight * hc; S += goal.orientationWeight * hingeS[0];
+          const hc = hingeSums(sc, R, b + 3 + 3 * c, G[c], G[3 + c], G[6 + c], ax, ay, az);
+          C += goal.orientationWeight * hc; S += goal.orientationWeight * sc.hingeS;
         }
       }
     }
@@ -879,24 +845,22 @@ function bestBallRotation(problem: IkProblem, ws: CcdWorkspace, i: number): numb
       if (!sk.moves[goals[g].effector * nJ + i]) continue;
       for (let k = 0; k < 4; k++) movePoint(R, 12 * g + 3 * k, 0, 0, 0, ax, ay, az, c, sn, 0);
     }
-    quatFromRotationVector(quat, 4, phi * ax, phi * ay, phi * az);
-    quatMultiply(quat, 8, quat, 4, quat, 8);
+    quatFromRotationVector(sc.quat, 4, phi * ax, phi * ay, phi * az);
+    quatMultiply(sc.quat, 8, sc.quat, 4, sc.quat, 8);
   }
-  rotationVectorFromQuat(motion, 0, quat, 8);
-  const angle = Math.sqrt(motion[0] * motion[0] + motion[1] * motion[1] + motion[2] * motion[2]);
-  if (!(angle > 1e-300)) { motion[3] = 0; motion[4] = 0; motion[5] = 1; return 0; }
-  motion[3] = motion[0] / angle; motion[4] = motion[1] / angle; motion[5] = motion[2] / angle;
+  rotationVectorFromQuat(sc.ballMotion, 0, sc.quat, 8);
+  const angle = Math.sqrt(sc.ballMotion[0] * sc.ballMotion[0] + sc.ballMotion[1] * sc.ballMotion[1] + sc.ballMotion[2] * sc.ballMotion[2]);
+  if (!(angle > 1e-300)) { sc.ballMotion[3] = 0; sc.ballMotion[4] = 0; sc.ballMotion[5] = 1; return 0; }
+  sc.ballMotion[3] = sc.ballMotion[0] / angle; sc.ballMotion[4] = sc.ballMotion[1] / angle; sc.ballMotion[5] = sc.ballMotion[2] / angle;
   return angle;
 }
 
-/** The S of the last hingeSums call, beside its result C (a typed array: a module-level number would box). */
-const hingeS = /* @__PURE__ */ new Float64Array(1);
 
-/** For the vector V[b..b+3) and the goal vector d about unit axis a: returns C = V⊥·d⊥ and sets hingeS[0] = a·(V × d). */
-function hingeSums(V: Float64Array, b: number, dx: number, dy: number, dz: number, ax: number, ay: number, az: number): number {
+/** For the vector V[b..b+3) and the goal vector d about unit axis a: returns C = V⊥·d⊥ and sets sc.hingeS = a·(V × d). */
+function hingeSums(sc: CcdScratch, V: Float64Array, b: number, dx: number, dy: number, dz: number, ax: number, ay: number, az: number): number {
   const rx = V[b], ry = V[b + 1], rz = V[b + 2];
   const ra = rx * ax + ry * ay + rz * az, da = dx * ax + dy * ay + dz * az;
-  hingeS[0] = ax * (ry * dz - rz * dy) + ay * (rz * dx - rx * dz) + az * (rx * dy - ry * dx);
+  sc.hingeS = ax * (ry * dz - rz * dy) + ay * (rz * dx - rx * dz) + az * (rx * dy - ry * dx);
   return rx * dx + ry * dy + rz * dz - ra * da;
 }
 
@@ -920,20 +884,20 @@ function applyBall(problem: IkProblem, i: number, r0x: number, r0y: number, r0z:
 
 /**
  * The rotation ball joint i actually made, from rotation vector r0 to its current q: Δ = R₀ᵀR (in the
- * moved frame before the update). Writes its unit world axis L·k into motion[3..5] and returns its angle.
+ * moved frame before the update). Writes its unit world axis L·k into sc.ballMotion[3..5] and returns its angle.
  */
-function ballMotion(sk: Skeleton, i: number, r0x: number, r0y: number, r0z: number): number {
+function ballMotion(sc: CcdScratch, sk: Skeleton, i: number, r0x: number, r0y: number, r0z: number): number {
   const q = sk.q, v = sk.qOffset[i], L = sk.linkFrame, f = 16 * i;
-  quatFromRotationVector(quat, 0, -r0x, -r0y, -r0z); // R₀ᵀ
-  quatFromRotationVector(quat, 4, q[v], q[v + 1], q[v + 2]);
-  quatMultiply(quat, 8, quat, 0, quat, 4);
-  rotationVectorFromQuat(motion, 0, quat, 8);
-  const kx = motion[0], ky = motion[1], kz = motion[2];
+  quatFromRotationVector(sc.quat, 0, -r0x, -r0y, -r0z); // R₀ᵀ
+  quatFromRotationVector(sc.quat, 4, q[v], q[v + 1], q[v + 2]);
+  quatMultiply(sc.quat, 8, sc.quat, 0, sc.quat, 4);
+  rotationVectorFromQuat(sc.ballMotion, 0, sc.quat, 8);
+  const kx = sc.ballMotion[0], ky = sc.ballMotion[1], kz = sc.ballMotion[2];
   const angle = Math.sqrt(kx * kx + ky * ky + kz * kz);
-  if (!(angle > 1e-300)) { motion[3] = L[f + 8]; motion[4] = L[f + 9]; motion[5] = L[f + 10]; return 0; }
-  motion[3] = (L[f] * kx + L[f + 4] * ky + L[f + 8] * kz) / angle;
-  motion[4] = (L[f + 1] * kx + L[f + 5] * ky + L[f + 9] * kz) / angle;
-  motion[5] = (L[f + 2] * kx + L[f + 6] * ky + L[f + 10] * kz) / angle;
+  if (!(angle > 1e-300)) { sc.ballMotion[3] = L[f + 8]; sc.ballMotion[4] = L[f + 9]; sc.ballMotion[5] = L[f + 10]; return 0; }
+  sc.ballMotion[3] = (L[f] * kx + L[f + 4] * ky + L[f + 8] * kz) / angle;
+  sc.ballMotion[4] = (L[f + 1] * kx + L[f + 5] * ky + L[f + 9] * kz) / angle;
+  sc.ballMotion[5] = (L[f + 2] * kx + L[f + 6] * ky + L[f + 10] * kz) / angle;
   return angle;
 }
 
@@ -947,16 +911,17 @@ function movePoint(P: Float64Array, b: number, ox: number, oy: number, oz: numbe
 }
 
 /**
- * Moves everything joint i carries by its update (the turn frame[15] about the axis through the
- * pivot in `frame`, then the slide frame[16] along it): the goals' effectors and axes, and with obstacles all points below.
+ * Moves everything joint i carries by its update (the turn sc.turn about the axis through the
+ * pivot in `frame`, then the slide sc.slide along it): the goals' effectors and axes, and with obstacles all points below.
  */
 function moveBelow(problem: IkProblem, ws: CcdWorkspace, i: number): void {
-  const angle = frame[15], slide = frame[16];
+  const sc = ws.scratch;
+  const angle = sc.turn, slide = sc.slide;
   if (angle === 0 && slide === 0) return;
-  const ox = frame[0], oy = frame[1], oz = frame[2], ax = frame[3], ay = frame[4], az = frame[5];
+  const ox = sc.pivot[0], oy = sc.pivot[1], oz = sc.pivot[2], ax = sc.axis[0], ay = sc.axis[1], az = sc.axis[2];
   const sk = problem.skeleton, nJ = sk.jointCount;
   // (the turn applied is after − before in q, which may differ from the chosen one in the last bit)
-  const c = frame[TRIG] === 1 ? frame[COS] : Math.cos(angle), s = frame[TRIG] === 1 ? frame[SIN] : Math.sin(angle);
+  const c = sc.trig ? sc.cos : Math.cos(angle), s = sc.trig ? sc.sin : Math.sin(angle);
   for (let g = 0; g < problem.goals.length; g++) {
     if (!sk.moves[problem.goals[g].effector * nJ + i]) continue;
     movePoint(ws.effector, 3 * g, ox, oy, oz, ax, ay, az, c, s, slide);
@@ -979,13 +944,11 @@ function moveBelow(problem: IkProblem, ws: CcdWorkspace, i: number): void {
 // ---------------------------------------------------------------------------------------------------
 // Obstacles
 
-/** Scratch for two segment ends. */
-const seg = /* @__PURE__ */ new Float64Array(6);
 
-/** How deep the segment seg[0..3) → seg[3..6) reaches into the spheres, summed: Σ max(0, r − distance). */
-function segmentPenetration(obstacles: Obstacle[]): number {
-  const x0 = seg[0], y0 = seg[1], z0 = seg[2];
-  const ux = seg[3] - x0, uy = seg[4] - y0, uz = seg[5] - z0;
+/** How deep the segment sc.segment[0..3) → sc.segment[3..6) reaches into the spheres, summed: Σ max(0, r − distance). */
+function segmentPenetration(sc: CcdScratch, obstacles: Obstacle[]): number {
+  const x0 = sc.segment[0], y0 = sc.segment[1], z0 = sc.segment[2];
+  const ux = sc.segment[3] - x0, uy = sc.segment[4] - y0, uz = sc.segment[5] - z0;
   const uu = ux * ux + uy * uy + uz * uz;
   let sum = 0;
   for (let k = 0; k < obstacles.length; k++) {
@@ -1000,14 +963,15 @@ function segmentPenetration(obstacles: Obstacle[]): number {
   return sum;
 }
 
-/** seg[o..o+3) ← the point P[b..] moved (if `moved`) by the update being tried. */
-function place(o: number, P: Float64Array, b: number, moved: boolean, ox: number, oy: number, oz: number, ax: number, ay: number, az: number, c: number, s: number, slide: number): void {
-  seg[o] = P[b]; seg[o + 1] = P[b + 1]; seg[o + 2] = P[b + 2];
-  if (moved) movePoint(seg, o, ox, oy, oz, ax, ay, az, c, s, slide);
+/** sc.segment[o..o+3) ← the point P[b..] moved (if `moved`) by the update being tried. */
+function place(sc: CcdScratch, o: number, P: Float64Array, b: number, moved: boolean, ox: number, oy: number, oz: number, ax: number, ay: number, az: number, c: number, s: number, slide: number): void {
+  sc.segment[o] = P[b]; sc.segment[o + 1] = P[b + 1]; sc.segment[o + 2] = P[b + 2];
+  if (moved) movePoint(sc.segment, o, ox, oy, oz, ax, ay, az, c, s, slide);
 }
 
 /** Total penetration of the links below joint i if its update were (angle, slide) about (o, a). */
 function penetrationBelow(problem: IkProblem, ws: CcdWorkspace, i: number, ox: number, oy: number, oz: number, ax: number, ay: number, az: number, angle: number, slide: number): number {
+  const sc = ws.scratch;
   const sk = problem.skeleton, obstacles = problem.obstacles;
   const c = Math.cos(angle), s = Math.sin(angle);
   const start = ws.orderIndex[i], end = ws.subtreeEnd[i];
@@ -1015,22 +979,22 @@ function penetrationBelow(problem: IkProblem, ws: CcdWorkspace, i: number, ox: n
   for (let t = start; t < end; t++) {
     const j = sk.order[t];
     // the joint's own slide (its origin before → after its motion)
-    place(0, ws.jointOrigin, 3 * j, j !== i, ox, oy, oz, ax, ay, az, c, s, slide);
-    place(3, ws.linkOrigin, 3 * j, true, ox, oy, oz, ax, ay, az, c, s, slide);
-    sum += segmentPenetration(obstacles);
+    place(sc, 0, ws.jointOrigin, 3 * j, j !== i, ox, oy, oz, ax, ay, az, c, s, slide);
+    place(sc, 3, ws.linkOrigin, 3 * j, true, ox, oy, oz, ax, ay, az, c, s, slide);
+    sum += segmentPenetration(sc, obstacles);
     // the link from the parent's moved origin to this joint (both ends move when j is below i)
     if (j !== i) {
-      place(0, ws.linkOrigin, 3 * sk.parent[j], true, ox, oy, oz, ax, ay, az, c, s, slide);
-      place(3, ws.jointOrigin, 3 * j, true, ox, oy, oz, ax, ay, az, c, s, slide);
-      sum += segmentPenetration(obstacles);
+      place(sc, 0, ws.linkOrigin, 3 * sk.parent[j], true, ox, oy, oz, ax, ay, az, c, s, slide);
+      place(sc, 3, ws.jointOrigin, 3 * j, true, ox, oy, oz, ax, ay, az, c, s, slide);
+      sum += segmentPenetration(sc, obstacles);
     }
   }
   for (let k = 0; k < sk.effectorCount; k++) {
     const p = sk.effectorParent[k];
     if (ws.orderIndex[p] < start || ws.orderIndex[p] >= end) continue;
-    place(0, ws.linkOrigin, 3 * p, true, ox, oy, oz, ax, ay, az, c, s, slide);
-    place(3, ws.effectorOrigin, 3 * k, true, ox, oy, oz, ax, ay, az, c, s, slide);
-    sum += segmentPenetration(obstacles);
+    place(sc, 0, ws.linkOrigin, 3 * p, true, ox, oy, oz, ax, ay, az, c, s, slide);
+    place(sc, 3, ws.effectorOrigin, 3 * k, true, ox, oy, oz, ax, ay, az, c, s, slide);
+    sum += segmentPenetration(sc, obstacles);
   }
   return sum;
 }

@@ -17,6 +17,69 @@ export type Update = (typeof Update)[keyof typeof Update];
 export const Direction = { Axis: 0, E1: 1, E2: 2 } as const;
 
 
+/**
+ * The enhanced sweep's record of the joint update being made (../ccd.ts: the rule, the look-ahead,
+ * the limit wrap, obstacle avoidance), in the workspace and handed to each helper: their numbers go
+ * here rather than through arguments and return values, because V8 boxes a double passed to or
+ * returned from a function it does not inline (an allocation at every joint of every sweep).
+ */
+export interface CcdScratch {
+  /** the update's pivot o and unit world axis a (world, metres) */
+  pivot: Float64Array;
+  axis: Float64Array;
+  /** the look-ahead: the later joint's pivot o_p and unit axis b, and a goal vector d relative to o_p */
+  partnerPivot: Float64Array;
+  partnerAxis: Float64Array;
+  goal: Float64Array;
+  /** the change finally made: turn (radians), slide (metres); the turn's cosine and sine when `trig` */
+  turn: number;
+  slide: number;
+  cos: number;
+  sin: number;
+  trig: boolean;
+  /** a hinge update's error e(x) up to a constant, as coefficients (ccd.ts K), and whether they are the look-ahead's */
+  objective: Float64Array;
+  lookahead: boolean;
+  /** turnError's argument x and its e(x); a limited turn: the wanted turn, the allowed [lo, hi], the result; a screw's refined turn */
+  x: number;
+  error: number;
+  wanted: number;
+  lo: number;
+  hi: number;
+  limited: number;
+  screw: number;
+  /** the look-ahead's search: its bracket [bracketLo, bracketHi], iterate (the result), best sample, its error and index, the samples' errors */
+  bracketLo: number;
+  bracketHi: number;
+  iterate: number;
+  best: number;
+  bestError: number;
+  bestIndex: number;
+  sampleError: Float64Array;
+  /** the sweep's error before and after a look-ahead sweep */
+  sweepBefore: number;
+  sweepAfter: number;
+  /** hingeSums' second sum, a·(V × d) */
+  hingeS: number;
+  /** ball joints: three quaternions (x, y, z, w), and the rotation vector (0..2), its unit world axis (3..5), the local increment (6..8) */
+  quat: Float64Array;
+  ballMotion: Float64Array;
+  /** obstacles: a segment's two ends */
+  segment: Float64Array;
+}
+
+function createCcdScratch(): CcdScratch {
+  return {
+    pivot: new Float64Array(3), axis: new Float64Array(3), partnerPivot: new Float64Array(3), partnerAxis: new Float64Array(3), goal: new Float64Array(3),
+    turn: 0.5, slide: 0.5, cos: 0.5, sin: 0.5, trig: false,
+    objective: new Float64Array(13), lookahead: false,
+    x: 0.5, error: 0.5, wanted: 0.5, lo: 0.5, hi: 0.5, limited: 0.5, screw: 0.5,
+    bracketLo: 0.5, bracketHi: 0.5, iterate: 0.5, best: 0.5, bestError: 0.5, bestIndex: 0, sampleError: new Float64Array(8),
+    sweepBefore: 0.5, sweepAfter: 0.5, hingeS: 0.5,
+    quat: new Float64Array(12), ballMotion: new Float64Array(9), segment: new Float64Array(6),
+  };
+}
+
 export interface CcdWorkspace {
   /** the joint updates of one sweep, in order (tip to root): joint, first variable, kind, slide direction */
   updateCount: number;
@@ -75,8 +138,10 @@ export interface CcdWorkspace {
   axis: Float64Array;
   /** the change made (turn in radians, slide in metres, the turn's cosine and sine), */
   change: Float64Array;
-  /** the rule's sums (C = Σ w r⊥·d⊥, S = Σ w a·(r × d), W = Σ w, A = Σ w a·(t − p)) */
-  sums: { C: number; S: number; W: number; A: number };
+  /** the rule's sums (C = Σ w r⊥·d⊥, S = Σ w a·(r × d), W = Σ w, A = Σ w a·(t − p)), and the first goal they count */
+  sums: { C: number; S: number; W: number; A: number; first: number };
+  /** the enhanced sweep's record of the update being made */
+  scratch: CcdScratch;
   /** an orientation goal's share of C, S and of the terms' size (see lecture/ccd.ts axisSums) */
   axisSums: Float64Array;
   /** and four quaternions for a ball joint */
@@ -131,7 +196,8 @@ export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
     pivot: new Float64Array(3),
     axis: new Float64Array(3),
     change: new Float64Array(4),
-    sums: { C: 0, S: 0, W: 0, A: 0 },
+    sums: { C: 0.5, S: 0.5, W: 0.5, A: 0.5, first: -1 },
+    scratch: createCcdScratch(),
     axisSums: new Float64Array(3),
     quat: new Float64Array(16),
     extrapolation: createExtrapolation(sk),
