@@ -312,3 +312,11 @@ export function loadGoals(problem: IkProblem, ws: CcdWorkspace): void {
   }
 }
 
+/** x ← o + R(a, angle)(x − o) + slide·a for the point at P[b..b+3) (Rodrigues' formula). */
+export function movePoint(P: Float64Array, b: number, ox: number, oy: number, oz: number, ax: number, ay: number, az: number, c: number, s: number, slide: number): void {
+  const x = P[b] - ox, y = P[b + 1] - oy, z = P[b + 2] - oz;
+  const k = (ax * x + ay * y + az * z) * (1 - c);
+  P[b] = ox + x * c + (ay * z - az * y) * s + ax * k + slide * ax;
+  P[b + 1] = oy + y * c + (az * x - ax * z) * s + ay * k + slide * ay;
+  P[b + 2] = oz + z * c + (ax * y - ay * x) * s + az * k + slide * az;
+}

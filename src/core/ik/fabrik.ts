@@ -250,6 +250,11 @@ function buildTree(problem: IkProblem, ws: FabrikWorkspace): void {
   ws.lecture = lectureFabrikSupport(problem) === null ? createLectureFabrik(problem) : null;
 }
 
+function hasOrientationGoal(problem: IkProblem): boolean {
+  for (let g = 0; g < problem.goals.length; g++) if (problem.goals[g].rotation) return true;
+  return false;
+}
+
 function ensureTree(problem: IkProblem, ws: FabrikWorkspace): void {
   let same = ws.builtGoals.length === problem.goals.length;
   for (let g = 0; same && g < problem.goals.length; g++) same = ws.builtGoals[g] === problem.goals[g].effector;
@@ -257,15 +262,15 @@ function ensureTree(problem: IkProblem, ws: FabrikWorkspace): void {
 }
 
 /** One FABRIK iteration (see the top of the file): forward pass, base put back, backward pass. */
-export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, options: SolverOptions = DEFAULT_OPTIONS): StepTrace {
+export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, options: SolverOptions = DEFAULT_OPTIONS, detail = true): StepTrace {
   const sk = problem.skeleton, ws = workspace;
   ensureTree(problem, ws);
   const trace = ws.trace;
   if (!options.fabrikJointFit) {
-    // the lecture's rule on the points (./lecture/fabrik.ts), with the saddle escape if it is on
-    const why = ws.lecture === null ? 'the chain changed' : lectureFabrikSupport(problem);
-    if (why !== null || ws.lecture === null) throw new Error(`FABRIK: ${why}`);
-    lectureFabrikStep(problem, ws.lecture, trace, options);
+    // the lecture's rule on the points (./lecture/fabrik.ts), with the saddle escape if it is on; the
+    // joints on the goals' paths were checked when the tree was built, a goal may have gained an orientation since
+    if (ws.lecture === null || hasOrientationGoal(problem)) throw new Error(`FABRIK: ${ws.lecture === null ? 'the chain changed' : lectureFabrikSupport(problem)}`);
+    lectureFabrikStep(problem, ws.lecture, trace, options, detail);
     if (options.saddleEscape) {
       trace.variant = 'enhanced';
       const from = trace.errorAfter;
@@ -999,5 +1004,5 @@ export const fabrikSolver: Solver = {
     if (why !== null) throw new Error(why);
     return createFabrikWorkspace(problem);
   },
-  step: (problem, workspace, options) => fabrikStep(problem, workspace as FabrikWorkspace, options),
+  step: (problem, workspace, options, detail) => fabrikStep(problem, workspace as FabrikWorkspace, options, detail !== false),
 };

@@ -1,9 +1,11 @@
 /**
  * The limit-wrap layer (`limitWrap`) of the Jacobian methods: a joint angle whose limits span a full
- * turn goes round (±2π) instead of stopping at a limit. (CCD's part of the layer is in ../ccd.ts
- * limitTurn: the same turn the other way round, or the better end of the range.)
+ * turn goes round (±2π) instead of stopping at a limit; and CCD's part (limitTurn): the same turn the
+ * other way round, or the better end of the allowed range.
  */
 import { JointKind, type Skeleton } from '../../chain/skeleton';
+import type { CcdScratch } from '../ccdWorkspace';
+import { turnError } from '../ccdObjective';
 
 /**
  * Which variables wrap around: the rotation angle of a revolute, cylindrical or planar joint whose
@@ -39,4 +41,26 @@ export function applyStepWithinLimits(sk: Skeleton, dq: Float64Array, wraps: Uin
   }
   sk.clampToLimits();
   return wrapped;
+}
+
+/**
+ * A turn outside the allowed [a, b]: the same turn ± 2π (the same pose) if `wrap` and that lies
+ * inside, else the end of [a, b] with the smaller error (for the plain hinge the error is a sinusoid,
+ * so over an interval not containing its minimum the best is an end; an infinite end, no limit on
+ * that side, is the clamp of `turn` itself). Reads turn, a and b from scalars[Out.turn, Out.lo,
+ * Out.hi]; the result in sc.limited; returns true if clamped.
+ */
+export function limitTurn(sc: CcdScratch, wrap: boolean): boolean {
+  const turn = sc.wanted, a = sc.lo, b = sc.hi;
+  const down = turn - 2 * Math.PI, up = turn + 2 * Math.PI;
+  if (wrap && down >= a && down <= b) { sc.limited = down; return false; }
+  if (wrap && up >= a && up <= b) { sc.limited = up; return false; }
+  if (!Number.isFinite(a)) { sc.limited = b; return true; }
+  if (!Number.isFinite(b)) { sc.limited = a; return true; }
+  sc.x = a; turnError(sc);
+  const ea = sc.error;
+  sc.x = b; turnError(sc);
+  const eb = sc.error;
+  sc.limited = ea === eb ? (turn < a ? a : b) : ea < eb ? a : b;
+  return true;
 }

@@ -30,6 +30,7 @@
  * joint-constrained passes (../fabrik.ts) as the way to solve them.
  */
 import { JointKind, type Skeleton } from '../../chain/skeleton';
+import { multiplyRigid } from '../../math/transform';
 import { recordDistance } from '../goals';
 import { resetLayerTrace, type IkProblem, type SolverOptions, type StepTrace } from '../types';
 
@@ -46,8 +47,15 @@ export interface LectureFabrik {
   valid: boolean;
   /** the single goal's path from the root (point indices), for the out-of-reach test and the stretch */
   path: Int32Array;
+  /** Σ dᵢ along that path (metres): the chain's reach in Algorithm 1's first test */
+  pathLength: number;
   /** per point, how many child points it has in the active tree (for the sub-bases' centroids) */
   childCount: Int32Array;
+  /** per joint, its active child points (joints, then effectors, by index): children[childStart[i] .. childStart[i + 1]) */
+  childStart: Int32Array;
+  children: Int32Array;
+  /** the points off every goal's path: they follow the joints */
+  passive: Int32Array;
   /** scratch: the centroid sums of the forward pass (3 per point) */
   sums: Float64Array;
   /** the turn's sums and axis of the joint being set (C, S; a ball's n) */
@@ -85,13 +93,26 @@ export function createLectureFabrik(problem: IkProblem): LectureFabrik {
     const O = p < nJ ? sk.origin : sk.effectorOrigin, b = 16 * (p < nJ ? p : p - nJ);
     length[p] = Math.sqrt(O[b + 12] * O[b + 12] + O[b + 13] * O[b + 13] + O[b + 14] * O[b + 14]);
   }
+  // each joint's active child points, in increasing index (the order the turn's sums add them in)
+  const childStart = new Int32Array(nJ + 1), children = new Int32Array(nP);
+  for (let i = 0; i < nJ; i++) childStart[i + 1] = childStart[i] + childCount[i];
+  const filled = Int32Array.from(childStart.subarray(0, nJ));
+  for (let c = 0; c < nP; c++) {
+    const up = active[c] ? parentPoint(sk, c) : -1;
+    if (up >= 0) children[filled[up]++] = c;
+  }
   const path: number[] = [];
   if (problem.goals.length === 1) {
     for (let p = nJ + problem.goals[0].effector; p >= 0; p = parentPoint(sk, p)) path.unshift(p);
   }
+  let pathLength = 0;
+  for (let k = 1; k < path.length; k++) pathLength += length[path[k]];
+  const passive: number[] = [];
+  for (let p = 0; p < nP; p++) if (!active[p]) passive.push(p);
   return {
     active, length, P: new Float64Array(3 * nP), qAfter: new Float64Array(sk.dof), valid: false,
-    path: Int32Array.from(path), childCount, sums: new Float64Array(3 * nP), fit: new Float64Array(5),
+    path: Int32Array.from(path), pathLength, childCount, childStart, children, passive: Int32Array.from(passive),
+    sums: new Float64Array(3 * nP), fit: new Float64Array(5),
   };
 }
 
@@ -100,10 +121,14 @@ function parentPoint(sk: Skeleton, p: number): number {
   return p < sk.jointCount ? sk.parent[p] : sk.effectorParent[p - sk.jointCount];
 }
 
-/** One iteration: stretch, or forward and backward reaching; then the joint variables from the points. */
-export function lectureFabrikStep(problem: IkProblem, L: LectureFabrik, trace: StepTrace, options: SolverOptions): StepTrace {
+/**
+ * One iteration: stretch, or forward and backward reaching; then the joint variables from the points.
+ * `detail` false (nobody reads the trace: solve() without an onStep hook) leaves out the copies of the
+ * points into the trace; the errors are always there.
+ */
+export function lectureFabrikStep(problem: IkProblem, L: LectureFabrik, trace: StepTrace, options: SolverOptions, detail = true): StepTrace {
   void options; // (lecture FABRIK has no parameters; the loop's options are read by solve())
-  const sk = problem.skeleton, nJ = sk.jointCount, P = L.P;
+  const sk = problem.skeleton, P = L.P;
   if (sk.clampToLimits()) sk.forward();
   trace.variant = 'lecture';
   trace.saddle = false;
@@ -111,20 +136,22 @@ export function lectureFabrikStep(problem: IkProblem, L: LectureFabrik, trace: S
   recordDistance(problem, trace, false);
   // the state: the last iteration's points while q is the one it set, else the pose of the joints
   if (!L.valid || !sameValues(L.qAfter, sk.q)) readPoints(sk, P);
-  const fwd = trace.fabrik!.forward, bwd = trace.fabrik!.backward;
   if (outOfReach(problem, L)) {
     stretch(problem, L);
-    fwd.set(P);
+    if (detail) trace.fabrik!.forward.set(P);
   } else {
     forwardReaching(problem, L);
-    fwd.set(P);
+    if (detail) trace.fabrik!.forward.set(P);
     backwardReaching(problem, L);
   }
+  // the joint variables, root first; every joint's frames are placed on the way (forward kinematics)
   setJointVariables(problem, L);
-  sk.forward();
+  for (let k = 0; k < sk.effectorCount; k++) {
+    multiplyRigid(sk.effectorFrame, 16 * k, sk.linkFrame, 16 * sk.effectorParent[k], sk.effectorOrigin, 16 * k);
+  }
   // points not on a goal's path follow the joints
-  for (let p = 0; p < nJ + sk.effectorCount; p++) if (!L.active[p]) pointOf(sk, p, P, p);
-  bwd.set(P);
+  for (let k = 0; k < L.passive.length; k++) pointOf(sk, L.passive[k], P, L.passive[k]);
+  if (detail) trace.fabrik!.backward.set(P);
   L.qAfter.set(sk.q);
   L.valid = true;
   recordDistance(problem, trace, true);
@@ -151,10 +178,8 @@ function sameValues(a: Float64Array, b: Float64Array): boolean {
 function outOfReach(problem: IkProblem, L: LectureFabrik): boolean {
   if (L.path.length < 2) return false;
   const t = problem.goals[0].position, F = problem.skeleton.jointFrame, b = 16 * L.path[0];
-  let total = 0;
-  for (let k = 1; k < L.path.length; k++) total += L.length[L.path[k]];
   const dx = t[0] - F[b + 12], dy = t[1] - F[b + 13], dz = t[2] - F[b + 14];
-  return Math.sqrt(dx * dx + dy * dy + dz * dz) > total;
+  return Math.sqrt(dx * dx + dy * dy + dz * dz) > L.pathLength;
 }
 
 /** The base b: the root joint's origin (fixed to the world). Writes it into P at point `root`. */
@@ -252,8 +277,8 @@ function setJointVariables(problem: IkProblem, L: LectureFabrik): void {
 function linkSums(problem: IkProblem, L: LectureFabrik, i: number, ax: number, ay: number, az: number): void {
   const sk = problem.skeleton, nJ = sk.jointCount, P = L.P, F = sk.linkFrame, f = 16 * i;
   let C = 0, S = 0;
-  for (let c = 0; c < nJ + sk.effectorCount; c++) {
-    if (!L.active[c] || parentPoint(sk, c) !== i) continue;
+  for (let k = L.childStart[i]; k < L.childStart[i + 1]; k++) {
+    const c = L.children[k];
     const O = c < nJ ? sk.origin : sk.effectorOrigin, b = 16 * (c < nJ ? c : c - nJ);
     // r = R_i · offset (the link now), d = pᶜ − pᵢ (its new direction)
     const ox = O[b + 12], oy = O[b + 13], oz = O[b + 14];
@@ -282,8 +307,8 @@ function turnHinge(problem: IkProblem, L: LectureFabrik, i: number): void {
 function turnBall(problem: IkProblem, L: LectureFabrik, i: number): void {
   const sk = problem.skeleton, nJ = sk.jointCount, P = L.P, F = sk.linkFrame, f = 16 * i, v = sk.qOffset[i];
   let nx = 0, ny = 0, nz = 0;
-  for (let c = 0; c < nJ + sk.effectorCount; c++) {
-    if (!L.active[c] || parentPoint(sk, c) !== i) continue;
+  for (let k = L.childStart[i]; k < L.childStart[i + 1]; k++) {
+    const c = L.children[k];
     const O = c < nJ ? sk.origin : sk.effectorOrigin, b = 16 * (c < nJ ? c : c - nJ);
     const ox = O[b + 12], oy = O[b + 13], oz = O[b + 14];
     const rx = F[f] * ox + F[f + 4] * oy + F[f + 8] * oz, ry = F[f + 1] * ox + F[f + 5] * oy + F[f + 9] * oz, rz = F[f + 2] * ox + F[f + 6] * oy + F[f + 10] * oz;
