@@ -152,7 +152,7 @@ function finishSweep(problem: IkProblem, ws: CcdWorkspace, options: SolverOption
 
 
 
-/** Fills `sums` for joint i with pivot o and unit world axis a (from `frame`), over the goals that i moves. */
+/** Fills `sums` for joint i with pivot o and unit world axis a (from sc), over the goals that i moves. */
 function accumulate(problem: IkProblem, ws: CcdWorkspace, i: number): CcdWorkspace['sums'] {
   const sc = ws.scratch;
   const sk = problem.skeleton, nJ = sk.jointCount, P = ws.effector, U = ws.effectorAxes;

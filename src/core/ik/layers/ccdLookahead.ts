@@ -165,7 +165,7 @@ export function lookaheadTurn(problem: IkProblem, ws: CcdWorkspace, u: number, p
  * ρ(x) = |d⊥|, the two-link arm's law of cosines: ρ(x)² = α + β cos x + γ sin x = α + R cos(x − φ)
  * gives x = φ ± arccos((|d⊥|² − α)/R) (the argument clamped to [−1, 1]: out of the pair's reach, the
  * nearest it gets), the smaller turn of the two. Leaves it in sc.iterate and returns true, or
- * returns false when the case does not apply. (o, a, o_p and b are read from `frame`.)
+ * returns false when the case does not apply. (o, a, o_p and b are read from sc.)
  */
 function parallelTurn(problem: IkProblem, ws: CcdWorkspace, i: number, g: number): boolean {
   const sc = ws.scratch;
@@ -278,7 +278,7 @@ function refineLookahead(sc: CcdScratch): void {
  * effector, `isPoint`, taken relative to the parent's pivot o_p) or a direction (an effector axis).
  * If this joint moves it (`turns`), it runs round the circle x(x) = x₀ + x₁ cos x + x₂ sin x about this
  * joint's pivot o and axis a; otherwise it is the constant x₀. Its goal is d (relative to o_p for a
- * point), the parent's axis b, the weight w. (o, a, o_p, b and d are read from `frame`.)
+ * point), the parent's axis b, the weight w. (o, a, o_p, b and d are read from sc.)
  */
 function addCircle(sc: CcdScratch, P: Float64Array, at: number, turns: boolean, w: number, isPoint: boolean): void {
   const o = sc.objective;
