@@ -56,6 +56,15 @@ export interface LectureFabrik {
   children: Int32Array;
   /** the points off every goal's path: they follow the joints */
   passive: Int32Array;
+  /**
+   * Constant over the run, for the hinges' turns: each joint's axis (3 per joint) and each point's
+   * offset from its joint (3 per point), both turned into the frame the joint is fixed to (its
+   * parent's moved frame, or the world for a root), since frame_i = frame_parent · origin_i
+   */
+  axisUp: Float64Array;
+  offsetUp: Float64Array;
+  /** each point's offset from its joint, in the joint's moved frame (3 per point; a ball's links) */
+  offset: Float64Array;
   /** scratch: the centroid sums of the forward pass (3 per point) */
   sums: Float64Array;
   /** the turn's sums and axis of the joint being set (C, S; a ball's n) */
@@ -109,10 +118,23 @@ export function createLectureFabrik(problem: IkProblem): LectureFabrik {
   for (let k = 1; k < path.length; k++) pathLength += length[path[k]];
   const passive: number[] = [];
   for (let p = 0; p < nP; p++) if (!active[p]) passive.push(p);
+  // ã = R_origin·a (joint i's axis) and õ = R_origin·offset (child c's offset in joint i's frame), R_origin joint i's origin's rotation
+  const axisUp = new Float64Array(3 * nJ), offsetUp = new Float64Array(3 * nP), offset = new Float64Array(3 * nP), O = sk.origin, A = sk.axis;
+  for (let i = 0; i < nJ; i++) {
+    const f = 16 * i;
+    for (let r = 0; r < 3; r++) axisUp[3 * i + r] = O[f + r] * A[3 * i] + O[f + 4 + r] * A[3 * i + 1] + O[f + 8 + r] * A[3 * i + 2];
+  }
+  for (let c = 0; c < nP; c++) {
+    const i = parentPoint(sk, c);
+    if (i < 0) continue;
+    const C = c < nJ ? sk.origin : sk.effectorOrigin, b = 16 * (c < nJ ? c : c - nJ), f = 16 * i;
+    for (let r = 0; r < 3; r++) offset[3 * c + r] = C[b + 12 + r];
+    for (let r = 0; r < 3; r++) offsetUp[3 * c + r] = O[f + r] * C[b + 12] + O[f + 4 + r] * C[b + 13] + O[f + 8 + r] * C[b + 14];
+  }
   return {
     active, length, P: new Float64Array(3 * nP), qAfter: new Float64Array(sk.dof), valid: false,
     path: Int32Array.from(path), pathLength, childCount, childStart, children, passive: Int32Array.from(passive),
-    sums: new Float64Array(3 * nP), fit: new Float64Array(5),
+    axisUp, offsetUp, offset, sums: new Float64Array(3 * nP), fit: new Float64Array(5),
   };
 }
 
@@ -255,33 +277,35 @@ function follow(L: LectureFabrik, sk: Skeleton, c: number): void {
 /**
  * The joint variables from the points, root first: each joint with variables turns so that its links
  * to its child points point where the points now are (see the top), then its limits; frames follow
- * joint by joint (Skeleton.placeJoint).
+ * joint by joint (Skeleton.placeJoint), each from its parent's new one.
  */
 function setJointVariables(problem: IkProblem, L: LectureFabrik): void {
   const sk = problem.skeleton, nJ = sk.jointCount;
   for (let t = 0; t < nJ; t++) {
     const i = sk.order[t];
-    sk.placeJoint(i); // joint i's frames with its old value, its parent's already new
-    if (!L.active[i] || sk.jointDof[i] === 0) continue;
-    if (sk.kind[i] === JointKind.Revolute) turnHinge(problem, L, i);
-    else turnBall(problem, L, i);
+    if (L.active[i] && sk.kind[i] === JointKind.Revolute) turnHinge(problem, L, i);
+    else if (L.active[i] && sk.kind[i] === JointKind.Spherical) {
+      sk.placeJoint(i); // joint i's frames with its old value, its parent's already new
+      turnBall(problem, L, i);
+    }
     sk.placeJoint(i);
   }
 }
 
 /**
  * fit[0], fit[1] ← C = Σ r⊥·d⊥ and S = Σ a·(r × d) over joint i's child points about the unit axis
- * (ax, ay, az): r the link to the child now (from the joint's moved frame), d its new direction
- * pᶜ − pᵢ. (Children are the active joints whose parent is i and the goals' effectors on i.)
+ * (ax, ay, az): r the link to the child, d its new direction pᶜ − pᵢ. The link r is read from the 3×3
+ * rotation F[f..f+11) (column-major, 4 numbers a column) applied to the child's offset in `offsets`
+ * (3 per point): joint i's moved frame and its offsets (a ball), or the frame joint i is fixed to and
+ * the offsets turned into it (a hinge, whose r is then the link at angle 0). (Children are the active
+ * joints whose parent is i and the goals' effectors on i.)
  */
-function linkSums(problem: IkProblem, L: LectureFabrik, i: number, ax: number, ay: number, az: number): void {
-  const sk = problem.skeleton, nJ = sk.jointCount, P = L.P, F = sk.linkFrame, f = 16 * i;
+function linkSums(L: LectureFabrik, i: number, ax: number, ay: number, az: number, F: Float64Array, f: number, offsets: Float64Array): void {
+  const P = L.P;
   let C = 0, S = 0;
   for (let k = L.childStart[i]; k < L.childStart[i + 1]; k++) {
     const c = L.children[k];
-    const O = c < nJ ? sk.origin : sk.effectorOrigin, b = 16 * (c < nJ ? c : c - nJ);
-    // r = R_i · offset (the link now), d = pᶜ − pᵢ (its new direction)
-    const ox = O[b + 12], oy = O[b + 13], oz = O[b + 14];
+    const ox = offsets[3 * c], oy = offsets[3 * c + 1], oz = offsets[3 * c + 2];
     const rx = F[f] * ox + F[f + 4] * oy + F[f + 8] * oz, ry = F[f + 1] * ox + F[f + 5] * oy + F[f + 9] * oz, rz = F[f + 2] * ox + F[f + 6] * oy + F[f + 10] * oz;
     const dx = P[3 * c] - P[3 * i], dy = P[3 * c + 1] - P[3 * i + 1], dz = P[3 * c + 2] - P[3 * i + 2];
     const ra = rx * ax + ry * ay + rz * az, da = dx * ax + dy * ay + dz * az;
@@ -291,26 +315,35 @@ function linkSums(problem: IkProblem, L: LectureFabrik, i: number, ax: number, a
   L.fit[0] = C; L.fit[1] = S;
 }
 
-/** A hinge: Δθ = atan2(S, C) about its world axis, then its limits (a locked variable stays). */
+/** The identity rotation, for root joints (fixed to the world). */
+const IDENTITY = /* @__PURE__ */ new Float64Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0]);
+
+/**
+ * A hinge: the angle θ = atan2(S, C) that turns its links at angle 0 onto their new directions, about
+ * its world axis; the turn from the angle it has, Δθ = θ − q (taken within ±π), then its limits (a
+ * locked variable stays). Everything comes from the frame the joint is fixed to, already new: its
+ * world axis a = R·ã and its links at angle 0 r₀ = R·õ (R that frame's rotation).
+ */
 function turnHinge(problem: IkProblem, L: LectureFabrik, i: number): void {
-  const sk = problem.skeleton, v = sk.qOffset[i];
+  const sk = problem.skeleton, v = sk.qOffset[i], up = sk.parent[i];
   if (problem.locked[v]) return;
-  const F = sk.jointFrame, f = 16 * i, A = sk.axis;
+  const F = up >= 0 ? sk.linkFrame : IDENTITY, f = up >= 0 ? 16 * up : 0, A = L.axisUp;
   const ax = F[f] * A[3 * i] + F[f + 4] * A[3 * i + 1] + F[f + 8] * A[3 * i + 2];
   const ay = F[f + 1] * A[3 * i] + F[f + 5] * A[3 * i + 1] + F[f + 9] * A[3 * i + 2];
   const az = F[f + 2] * A[3 * i] + F[f + 6] * A[3 * i + 1] + F[f + 10] * A[3 * i + 2];
-  linkSums(problem, L, i, ax, ay, az);
-  sk.q[v] = Math.min(Math.max(sk.q[v] + Math.atan2(L.fit[1], L.fit[0]), sk.lower[v]), sk.upper[v]);
+  linkSums(L, i, ax, ay, az, F, f, L.offsetUp);
+  let turn = Math.atan2(L.fit[1], L.fit[0]) - sk.q[v];
+  turn -= 2 * Math.PI * Math.round(turn / (2 * Math.PI));
+  sk.q[v] = Math.min(Math.max(sk.q[v] + turn, sk.lower[v]), sk.upper[v]);
 }
 
 /** A ball joint: a turn about n = Σ r × d by the angle that best aligns the links (one child: the shortest arc), then its limits. */
 function turnBall(problem: IkProblem, L: LectureFabrik, i: number): void {
-  const sk = problem.skeleton, nJ = sk.jointCount, P = L.P, F = sk.linkFrame, f = 16 * i, v = sk.qOffset[i];
+  const sk = problem.skeleton, P = L.P, F = sk.linkFrame, f = 16 * i, v = sk.qOffset[i], offset = L.offset;
   let nx = 0, ny = 0, nz = 0;
   for (let k = L.childStart[i]; k < L.childStart[i + 1]; k++) {
     const c = L.children[k];
-    const O = c < nJ ? sk.origin : sk.effectorOrigin, b = 16 * (c < nJ ? c : c - nJ);
-    const ox = O[b + 12], oy = O[b + 13], oz = O[b + 14];
+    const ox = offset[3 * c], oy = offset[3 * c + 1], oz = offset[3 * c + 2];
     const rx = F[f] * ox + F[f + 4] * oy + F[f + 8] * oz, ry = F[f + 1] * ox + F[f + 5] * oy + F[f + 9] * oz, rz = F[f + 2] * ox + F[f + 6] * oy + F[f + 10] * oz;
     const dx = P[3 * c] - P[3 * i], dy = P[3 * c + 1] - P[3 * i + 1], dz = P[3 * c + 2] - P[3 * i + 2];
     nx += ry * dz - rz * dy; ny += rz * dx - rx * dz; nz += rx * dy - ry * dx;
@@ -318,7 +351,7 @@ function turnBall(problem: IkProblem, L: LectureFabrik, i: number): void {
   const nn = Math.sqrt(nx * nx + ny * ny + nz * nz);
   if (!(nn > 1e-14)) return;
   const ax = nx / nn, ay = ny / nn, az = nz / nn;
-  linkSums(problem, L, i, ax, ay, az);
+  linkSums(L, i, ax, ay, az, F, f, offset);
   const angle = Math.atan2(L.fit[1], L.fit[0]);
   const q = sk.q, r0x = q[v], r0y = q[v + 1], r0z = q[v + 2];
   // the world turn as a local increment δ = angle·(Lᵀn̂), R ← R·exp([δ]×)
