@@ -25,7 +25,7 @@
  * point-Jacobian row per link near a sphere).
  */
 import { jjt } from '../math/linalg';
-import { dlsDelta, lectureDls } from './lecture/dls';
+import { dlsDeltaWith, lectureDls } from './lecture/dls';
 import { setDamping } from './layers/adaptiveDamping';
 import { addObstacleTask, deepestPenetration, linkSegments, obstaclesRespected, type ObstacleTaskWorkspace } from './layers/obstacles';
 import { lectureJacobianStep } from './lecture/jacobianStep';
@@ -45,6 +45,8 @@ import type { IkProblem, Solver, SolverOptions } from './types';
 export interface DlsWorkspace extends JacobianWorkspace, ObstacleTaskWorkspace {
   /** the λ of the step being tried (raised when a step is rejected) */
   lambdaNow: number;
+  /** the λ handed to the lecture's formula (lecture/dls.ts dlsDeltaWith), after the floor */
+  readonly damping: { lambda: number };
 }
 
 /**
@@ -76,7 +78,8 @@ function dlsDirection(ws: DlsWorkspace, attempt = 0): void {
   }
   if (lambda * lambda < 1e-12 * diag) lambda = Math.sqrt(1e-12 * diag);
   // the lecture's rule (./lecture/dls.ts): Δθ = Jᵀ(J Jᵀ + λ²I)⁻¹e, leaving J Jᵀ in JJt and the factor
-  dlsDelta(dq, J, e, m, n, lambda, JJt, factor, ws.rowScratch);
+  ws.damping.lambda = lambda;
+  dlsDeltaWith(dq, J, e, m, n, ws.damping, JJt, factor, ws.rowScratch);
 }
 
 /** This step's DLS Δθ into ws.dq, with the damping of the options. */
@@ -116,7 +119,8 @@ export const dlsSolver: Solver = {
       pointRow: new Float64Array(n),
       z: new Float64Array(n),
       allowedPenetration: 0,
-      lambdaNow: 0,
+      lambdaNow: 0.5,
+      damping: { lambda: 0.5 },
     });
   },
   step(problem: IkProblem, workspace: unknown, options: SolverOptions): JacobianStepTrace {

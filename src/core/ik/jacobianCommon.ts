@@ -116,6 +116,8 @@ export interface JacobianWorkspace {
   /** this step's target-clamp length (./layers/targetClamp.ts; Infinity: off) and step-clamp factor (./layers/stepClamp.ts) */
   clampLength: number;
   stepFactor: number;
+  /** the pseudo-inverse's singular-value cut-off ratio for this step (./lecture/pseudoInverse.ts) */
+  readonly cutoffRatio: Float64Array;
 }
 
 export interface JacobianWorkspaceSpec {
@@ -239,7 +241,8 @@ export function createJacobianWorkspace(problem: IkProblem, solver: SolverName, 
     newton: newtonStretchOf(problem),
     variantMemo: createVariantMemo(),
     clampLength: Infinity,
-    stepFactor: 1,
+    stepFactor: 0.5,
+    cutoffRatio: new Float64Array(1),
   };
   jacobian.attach(ws);
   return ws;

@@ -31,7 +31,7 @@
  * One iteration: one Jacobian, one SVD of the m×n J (../math/linalg.ts, one-sided Jacobi), one
  * forward kinematics.
  */
-import { pseudoInverseApplyIn, svd, type SvdWorkspace } from '../math/linalg';
+import { svd, type SvdWorkspace } from '../math/linalg';
 import { lectureJacobianStep } from './lecture/jacobianStep';
 import { lecturePseudoInverse } from './lecture/pseudoInverse';
 import { lectureStepFor } from './registry';
@@ -47,14 +47,9 @@ import {
 } from './jacobianCommon';
 import type { IkProblem, Solver, SolverOptions } from './types';
 
-/** The cut-off ratio handed to pseudoInverseApplyIn. */
-const cutoff = new Float64Array(1);
-
-/** Δθ = J† e into ws.dq, with singular values below cutoff·σ_max dropped. */
+/** Δθ = J† e into ws.dq: the lecture's rule (./lecture/pseudoInverse.ts), as the enhanced loop calls a method. */
 function pseudoInverseDirection(_problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions): void {
-  const res = svd(ws.J, ws.m, ws.n, ws.svd as SvdWorkspace);
-  cutoff[0] = options.cutoff; // (through a typed array: see pseudoInverseApplyIn)
-  pseudoInverseApplyIn(ws.dq, res, ws.e, cutoff);
+  lecturePseudoInverse(ws, options);
 }
 
 export const pseudoInverseSolver: Solver = {

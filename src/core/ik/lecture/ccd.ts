@@ -34,7 +34,7 @@ import { JointKind } from '../../chain/skeleton';
 import { quatFromRotationVector, quatMultiply, rotationVectorFromQuat } from '../../math/quaternion';
 import { Direction, Update, ensureUpdates, hasOrientation, loadGoals, recordOrientation, type CcdWorkspace } from '../ccdWorkspace';
 import { recordDistance } from '../goals';
-import { resetLayerTrace, type IkProblem, type SolverOptions, type StepTrace } from '../types';
+import { resetLayerTrace, type Goal, type IkProblem, type SolverOptions, type StepTrace } from '../types';
 
 /**
  * The joint updates `from … count − 1` of one sweep (all of them: one iteration), then forward
@@ -136,7 +136,7 @@ function hingeSums(problem: IkProblem, ws: CcdWorkspace, i: number): void {
     A += w * (da - ra); // a·(t − p)
     N2 += w * w * (rx * rx + ry * ry + rz * rz) * (dx * dx + dy * dy + dz * dz); // (w|r||d|)², the terms' size
     if (goal.rotation && goal.orientationWeight > 0) {
-      axisSums(goal.rotation, goal.orientationWeight, U, 9 * g, a, ws.axisSums);
+      axisSums(goal, U, 9 * g, a, ws.axisSums);
       C += ws.axisSums[0]; S += ws.axisSums[1]; N2 += ws.axisSums[2];
     }
   }
@@ -147,9 +147,11 @@ function hingeSums(problem: IkProblem, ws: CcdWorkspace, i: number): void {
 
 /**
  * An orientation goal's terms: its effector's axes u_c (U[b + 3c …]) to be turned onto the goal's axes
- * g_c (the columns of R), about the unit axis a; out[0], out[1], out[2] ← Σ w u⊥·g⊥, Σ w a·(u × g), Σ w².
+ * g_c (the columns of its rotation R), with its orientation weight w, about the unit axis a;
+ * out[0], out[1], out[2] ← Σ w u⊥·g⊥, Σ w a·(u × g), Σ w².
  */
-function axisSums(R: Float64Array, w: number, U: Float64Array, b: number, a: Float64Array, out: Float64Array): void {
+function axisSums(goal: Goal, U: Float64Array, b: number, a: Float64Array, out: Float64Array): void {
+  const R = goal.rotation!, w = goal.orientationWeight;
   let C = 0, S = 0;
   for (let c = 0; c < 3; c++) {
     const ux = U[b + 3 * c], uy = U[b + 3 * c + 1], uz = U[b + 3 * c + 2]; // the effector's axis c
@@ -252,16 +254,20 @@ function ballUpdate(problem: IkProblem, ws: CcdWorkspace, options: SolverOptions
 function moveGoals(problem: IkProblem, ws: CcdWorkspace, i: number): void {
   const turn = ws.change[0], slide = ws.change[1];
   if (turn === 0 && slide === 0) return;
-  const sk = problem.skeleton, o = ws.pivot, a = ws.axis, c = ws.change[2], s = ws.change[3];
+  const sk = problem.skeleton, o = ws.pivot, a = ws.axis;
   for (let g = 0; g < problem.goals.length; g++) {
     if (!sk.moves[problem.goals[g].effector * sk.jointCount + i]) continue;
-    rotate(ws.effector, 3 * g, o, a, c, s, slide, true);
-    if (ws.orientation && turn !== 0) for (let k = 0; k < 3; k++) rotate(ws.effectorAxes, 9 * g + 3 * k, o, a, c, s, 0, false);
+    rotate(ws.effector, 3 * g, o, a, ws.change, true);
+    if (ws.orientation && turn !== 0) for (let k = 0; k < 3; k++) rotate(ws.effectorAxes, 9 * g + 3 * k, o, a, ws.change, false);
   }
 }
 
-/** x ← o + R(a)(x − o) + slide·a for the point at X[b..b+3) (a direction: about the origin, no slide). */
-function rotate(X: Float64Array, b: number, o: Float64Array, a: Float64Array, c: number, s: number, slide: number, point: boolean): void {
+/**
+ * x ← o + R(a)(x − o) + slide·a for the point at X[b..b+3) (a direction: about the origin, no slide),
+ * with the slide, cosine and sine in change[1..3].
+ */
+function rotate(X: Float64Array, b: number, o: Float64Array, a: Float64Array, change: Float64Array, point: boolean): void {
+  const c = change[2], s = change[3], slide = point ? change[1] : 0;
   const ox = point ? o[0] : 0, oy = point ? o[1] : 0, oz = point ? o[2] : 0;
   const x = X[b] - ox, y = X[b + 1] - oy, z = X[b + 2] - oz;
   const k = (a[0] * x + a[1] * y + a[2] * z) * (1 - c);

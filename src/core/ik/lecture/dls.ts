@@ -18,11 +18,13 @@ import type { JacobianWorkspace } from '../jacobianCommon';
 import type { SolverOptions } from '../types';
 
 /**
- * Δθ = Jᵀ(JJᵀ + λ²I)⁻¹e into `dq` (length n). `JJt` and `factor` (m×m) and `y` (m) are scratch: JJt
- * is left holding JJᵀ, factor the Cholesky factor of JJᵀ + λ²I. Returns false (Δθ = 0) when that
- * matrix is singular (only possible for λ = 0).
+ * Δθ = Jᵀ(JJᵀ + λ²I)⁻¹e into `dq` (length n), λ = damping.lambda (metres; through an object, not an
+ * argument: V8 boxes a double passed to a function it does not inline). `JJt` and `factor` (m×m) and
+ * `y` (m) are scratch: JJt is left holding JJᵀ, factor the Cholesky factor of JJᵀ + λ²I. Returns false
+ * (Δθ = 0) when that matrix is singular (only possible for λ = 0).
  */
-export function dlsDelta(dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, lambda: number, JJt: Float64Array, factor: Float64Array, y: Float64Array): boolean {
+export function dlsDeltaWith(dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, damping: { readonly lambda: number }, JJt: Float64Array, factor: Float64Array, y: Float64Array): boolean {
+  const lambda = damping.lambda;
   jjt(JJt, J, m, n); // J Jᵀ
   factor.set(JJt);
   for (let i = 0; i < m; i++) factor[i * m + i] += lambda * lambda; // J Jᵀ + λ² I
@@ -32,8 +34,13 @@ export function dlsDelta(dq: Float64Array, J: Float64Array, e: Float64Array, m: 
   return true;
 }
 
+/** dlsDeltaWith for display (the lessons), with λ as a number. */
+export function dlsDelta(dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, lambda: number, JJt: Float64Array, factor: Float64Array, y: Float64Array): boolean {
+  return dlsDeltaWith(dq, J, e, m, n, { lambda }, JJt, factor, y);
+}
+
 /** The solver's step: Δθ into ws.dq, λ into the trace. */
 export function lectureDls(ws: JacobianWorkspace, options: SolverOptions): void {
-  dlsDelta(ws.dq, ws.J, ws.e, ws.m, ws.n, options.lambda, ws.JJt, ws.factor, ws.rowScratch);
+  dlsDeltaWith(ws.dq, ws.J, ws.e, ws.m, ws.n, options, ws.JJt, ws.factor, ws.rowScratch);
   ws.trace.jacobian.lambda = options.lambda;
 }

@@ -11,15 +11,25 @@
  * J†e is the smallest joint change whose linear prediction JΔθ comes closest to e. Near a singular
  * pose a small σᵢ gives a large 1/σᵢ: the steps jump and the chain jitters, which is what DLS is for.
  */
-import { pseudoInverseApply, svd, type SvdWorkspace } from '../../math/linalg';
+import { pseudoInverseApplyIn, svd, type SvdWorkspace } from '../../math/linalg';
 import type { JacobianWorkspace } from '../jacobianCommon';
 import type { SolverOptions } from '../types';
 
-/** Δθ = J†e into `dq` (length n), from the SVD of J in `svdWs` (filled here), with the cut-off ratio. */
-export function pseudoInverseDelta(dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, svdWs: SvdWorkspace, cutoff: number): Float64Array {
+/**
+ * Δθ = J†e into `dq` (length n), from the SVD of J in `svdWs` (filled here), with the cut-off ratio
+ * ratio[0] (a one-element array: V8 boxes a double passed to a function it does not inline); it is
+ * raised to 1e-12/σ_max where that is larger (see the top).
+ */
+export function pseudoInverseDeltaIn(dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, svdWs: SvdWorkspace, ratio: Float64Array): Float64Array {
   svd(J, m, n, svdWs); // J = U Σ Vᵀ
   const sMax = svdWs.r > 0 ? svdWs.sigma[0] : 0;
-  return pseudoInverseApply(dq, svdWs, e, sMax > 0 ? Math.max(cutoff, ROUNDING / sMax) : cutoff); // Σᵢ (uᵢ·e/σᵢ) vᵢ over σᵢ > max(cutoff·σ_max, 1e-12)
+  if (sMax > 0 && ROUNDING / sMax > ratio[0]) ratio[0] = ROUNDING / sMax;
+  return pseudoInverseApplyIn(dq, svdWs, e, ratio); // Σᵢ (uᵢ·e/σᵢ) vᵢ over σᵢ > max(cutoff·σ_max, 1e-12)
+}
+
+/** pseudoInverseDeltaIn for display (the lessons), with the cut-off ratio as a number. */
+export function pseudoInverseDelta(dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, svdWs: SvdWorkspace, cutoff: number): Float64Array {
+  return pseudoInverseDeltaIn(dq, J, e, m, n, svdWs, Float64Array.of(cutoff));
 }
 
 /** Singular values at or below this (metres per radian) are rounding (see the top). */
@@ -27,5 +37,6 @@ const ROUNDING = 1e-12;
 
 /** The solver's step: Δθ into ws.dq (the SVD's σ stay in the workspace for the trace). */
 export function lecturePseudoInverse(ws: JacobianWorkspace, options: SolverOptions): void {
-  pseudoInverseDelta(ws.dq, ws.J, ws.e, ws.m, ws.n, ws.svd as SvdWorkspace, options.cutoff);
+  ws.cutoffRatio[0] = options.cutoff;
+  pseudoInverseDeltaIn(ws.dq, ws.J, ws.e, ws.m, ws.n, ws.svd as SvdWorkspace, ws.cutoffRatio);
 }

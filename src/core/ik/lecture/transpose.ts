@@ -15,14 +15,19 @@ import { mulJ, mulJt } from '../../math/linalg';
 import type { JacobianWorkspace } from '../jacobianCommon';
 import type { SolverOptions } from '../types';
 
+/** The α to use: Buss's optimal one, or a fixed one (the solver's options have this shape). */
+export interface StepLength { alphaMode: 'optimal' | 'fixed'; alpha: number }
+
 /**
- * Δθ = αJᵀe into `dq` (length n) for the m×n row-major J; `jjte` (length m) receives JJᵀe. Returns α:
- * `alpha` when given (a fixed α), else Buss's optimal one.
+ * Δθ = αJᵀe into `dq` (length n) for the m×n row-major J; `jjte` (length m) receives JJᵀe; α goes into
+ * out.alpha: `length.alpha` when fixed, else Buss's optimal one. (The numbers go through objects, not
+ * arguments and a return value: V8 boxes a double passed to or returned from a function it does not
+ * inline, and a solver's step must allocate nothing.)
  */
-export function transposeDelta(dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, jjte: Float64Array, alpha?: number): number {
+export function transposeDeltaInto(out: { alpha?: number }, dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, jjte: Float64Array, length: StepLength): void {
   mulJt(dq, J, e, m, n); // Jᵀe
-  let a = alpha ?? 0;
-  if (alpha === undefined) {
+  let a = length.alpha;
+  if (length.alphaMode === 'optimal') {
     mulJ(jjte, J, dq, m, n); // JJᵀe = J(Jᵀe)
     let num = 0, den = 0, ee = 0, JJ = 0;
     for (let i = 0; i < m; i++) { num += e[i] * jjte[i]; den += jjte[i] * jjte[i]; ee += e[i] * e[i]; } // ⟨e, JJᵀe⟩, ⟨JJᵀe, JJᵀe⟩, |e|²
@@ -30,10 +35,17 @@ export function transposeDelta(dq: Float64Array, J: Float64Array, e: Float64Arra
     a = den > 0 && num > 1e-24 * Math.max(JJ, 1) * ee ? num / den : 0; // (⟨e, JJᵀe⟩ = |Jᵀe|²)
   }
   for (let v = 0; v < n; v++) dq[v] *= a;
-  return a;
+  out.alpha = a;
+}
+
+/** transposeDeltaInto for display (the lessons): returns α; `alpha` given means a fixed α. */
+export function transposeDelta(dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, jjte: Float64Array, alpha?: number): number {
+  const out = { alpha: 0 };
+  transposeDeltaInto(out, dq, J, e, m, n, jjte, alpha === undefined ? { alphaMode: 'optimal', alpha: 0 } : { alphaMode: 'fixed', alpha });
+  return out.alpha;
 }
 
 /** The solver's step: Δθ into ws.dq, α into the trace. */
 export function lectureTranspose(ws: JacobianWorkspace, options: SolverOptions): void {
-  ws.trace.jacobian.alpha = transposeDelta(ws.dq, ws.J, ws.e, ws.m, ws.n, ws.rowScratch, options.alphaMode === 'fixed' ? options.alpha : undefined);
+  transposeDeltaInto(ws.trace.jacobian, ws.dq, ws.J, ws.e, ws.m, ws.n, ws.rowScratch, options);
 }
