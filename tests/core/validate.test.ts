@@ -8,10 +8,10 @@ import {
   MAX_CHAIN_EFFECTORS,
   MAX_CHAIN_JOINTS,
   formatErrors,
-  locateJsonError,
   parseChain,
   validateChain,
 } from '../../src/core/chain/validate';
+import { locateJsonError } from '../../src/core/chain/jsonSyntax';
 
 import { arm, type Loose } from '../fixtures/arm';
 

@@ -39,6 +39,8 @@ import {
   type Origin,
   type Vec3Tuple,
 } from './types';
+import { parseJsonText } from './jsonSyntax';
+import { closest, describe, endSentence, formatCount, numericStringHint, quote } from './wording';
 
 export const MAX_CHAIN_JOINTS = 20_000;
 export const MAX_CHAIN_EFFECTORS = 20_000;
@@ -113,13 +115,24 @@ export function validateChain(input: string | unknown, sourceName?: string): Cha
   const source = typeof sourceName === 'string' && sourceName.trim() !== '' ? sourceName : undefined;
   let value: unknown = input;
   if (typeof input === 'string') {
-    const parsed = parseJsonText(input, source);
+    const parsed = readJsonText(input, source);
     if (parsed instanceof ChainError) return { ok: false, errors: [parsed] };
     value = parsed.value;
   }
   const errors: ChainError[] = [];
   const chain = checkChain(value, source, errors);
   return chain && errors.length === 0 ? { ok: true, chain } : { ok: false, errors };
+}
+
+/** The chain file's JSON text, or the ChainError that says why it is not one (./jsonSyntax.ts). */
+function readJsonText(text: string, source: string | undefined): { value: unknown } | ChainError {
+  const fail = (detail: string, line?: number, column?: number) =>
+    new ChainError({ chain: source ?? '(unnamed chain)', chainLabel: source !== undefined ? `Chain in ${quote(source)}` : 'Chain (unnamed)', source, field: '', detail, line, column });
+  if (text.length > MAX_CHAIN_TEXT_LENGTH) {
+    return fail(endSentence(`the text is ${formatCount(text.length)} characters long; the playground reads at most ${formatCount(MAX_CHAIN_TEXT_LENGTH)}, so that the page does not freeze`));
+  }
+  const parsed = parseJsonText(text);
+  return 'value' in parsed ? parsed : fail(parsed.detail, parsed.line, parsed.column);
 }
 
 /**
@@ -212,13 +225,6 @@ class Reporter {
     );
   }
 }
-
-function endSentence(s: string): string {
-  return /[.!?]$/.test(s) ? s : `${s}.`;
-}
-
-// ---------------------------------------------------------------------------------------------
-// The chain
 
 const TOP_KEYS = ['format', 'name', 'description', 'joints', 'effectors'] as const;
 const JOINT_KEYS = ['name', 'parent', 'type', 'origin', 'axis', 'pitch', 'limits'] as const;
@@ -547,9 +553,6 @@ function readVec3(v: unknown): Vec3Tuple | string | null {
   return out as Vec3Tuple;
 }
 
-function numericStringHint(v: unknown): string {
-  return typeof v === 'string' && v.trim() !== '' && Number.isFinite(Number(v)) ? ' (numbers must not be in quotes)' : '';
-}
 
 function checkJointGraph(r: Reporter, info: { name?: string; parent?: string | null }[], indexByName: Map<string, number>): void {
   const n = info.length;
@@ -682,324 +685,10 @@ function nameSuggestion(name: string, indexByName: Map<string, number>): string 
   return '';
 }
 
-// ---------------------------------------------------------------------------------------------
-// JSON text
-
-function parseJsonText(text: string, source: string | undefined): { value: unknown } | ChainError {
-  const label = source !== undefined ? `Chain in ${quote(source)}` : 'Chain (unnamed)';
-  const chain = source ?? '(unnamed chain)';
-  const fail = (detail: string, line?: number, column?: number) =>
-    new ChainError({ chain, chainLabel: label, source, field: '', detail: endSentence(detail), line, column });
-  if (text.length > MAX_CHAIN_TEXT_LENGTH) {
-    return fail(`the text is ${formatCount(text.length)} characters long; the playground reads at most ${formatCount(MAX_CHAIN_TEXT_LENGTH)}, so that the page does not freeze`);
-  }
-  const body = text.charCodeAt(0) === 0xfeff ? text.slice(1) : text; // a byte-order mark from some editors
-  if (body.trim() === '') return fail('the text is empty; expected a JSON object {"format": "kinematics-chain/1", …}');
-  try {
-    return { value: JSON.parse(body) as unknown };
-  } catch (e) {
-    // Engines word (and place) JSON errors differently, and V8 often gives no position at all, so
-    // find the first error ourselves; fall back to the engine's words if the two disagree.
-    const found = locateJsonError(body);
-    if (found) {
-      const { line, column, excerpt } = lineAndColumn(body, found.pos);
-      return fail(`the text is not valid JSON at line ${line}, column ${column}: ${found.reason}${excerpt ? `; near ${excerpt}` : ''}`, line, column);
-    }
-    const raw = e instanceof Error ? e.message : String(e);
-    const words = raw.replace(/,\s*".*" is not valid JSON$/s, '').slice(0, 200);
-    return fail(`the text is not valid JSON: ${words}`);
-  }
-}
-
-function lineAndColumn(text: string, pos: number): { line: number; column: number; excerpt: string } {
-  let line = 1;
-  let lineStart = 0;
-  for (let k = 0; k < pos && k < text.length; k++) {
-    if (text.charCodeAt(k) === 10) {
-      line++;
-      lineStart = k + 1;
-    }
-  }
-  let lineEnd = text.indexOf('\n', lineStart);
-  if (lineEnd === -1) lineEnd = text.length;
-  const column = pos - lineStart + 1;
-  // Up to 30 characters either side of the position, on its line.
-  const from = Math.max(lineStart, pos - 30);
-  const to = Math.min(lineEnd, pos + 30);
-  const excerpt = text.slice(from, to).replace(/\r/g, '').trim();
-  return { line, column, excerpt: excerpt === '' ? '' : `\`${from > lineStart ? '…' : ''}${excerpt}${to < lineEnd ? '…' : ''}\`` };
-}
-
-/** The first syntax error in `text` (a position and a reason in plain words), or null if it is valid JSON. */
-export function locateJsonError(text: string): { pos: number; reason: string } | null {
-  const n = text.length;
-  let i = 0;
-  const stack: number[] = []; // 123 '{' or 91 '['
-  const ws = () => {
-    while (i < n) {
-      const c = text.charCodeAt(i);
-      if (c === 32 || c === 9 || c === 10 || c === 13) i++;
-      else break;
-    }
-  };
-  const err = (pos: number, reason: string) => ({ pos, reason });
-  const endReason = () =>
-    stack.length > 0
-      ? `the text ends too early: a closing ${ch(stack[stack.length - 1] === 123 ? '}' : ']')} is missing`
-      : 'the text ends where a value was expected';
-
-  /** What is wrong with a character where a value was expected. */
-  const badValue = (pos: number): { pos: number; reason: string } => {
-    if (pos >= n) return err(pos, endReason());
-    const c = text[pos];
-    if (c === '/') return err(pos, 'JSON does not allow comments (// or /* */); remove them, or use a field whose name starts with "_"');
-    if (c === "'") return err(pos, "JSON text must use double quotes \"…\", not single quotes '…'");
-    if (c === '.') return err(pos, 'a number must start with a digit: write 0.5, not .5');
-    if (c === '+') return err(pos, 'a number must not start with "+": write 1, not +1');
-    if (c === ',' ) return err(pos, 'a value is missing before this comma (two commas in a row, or a comma after "[" or ":"?)');
-    if (c === ']' || c === '}') return err(pos, `a value was expected before ${ch(c)}`);
-    const word = /^[A-Za-z_$][\w$]*/.exec(text.slice(pos, pos + 40))?.[0];
-    if (word) {
-      if (word === 'NaN' || word === 'Infinity') return err(pos, `JSON has no ${word}: use a finite number (for no limit, leave "limits" out)`);
-      if (/^(true|false|null|none)$/i.test(word)) return err(pos, `JSON writes true, false and null in lower case; got ${word}`);
-      if (word === 'undefined') return err(pos, 'JSON has no undefined: use null, or leave the field out');
-      return err(pos, `unexpected word ${word}: text must be in double quotes, e.g. "${word}"`);
-    }
-    return err(pos, `unexpected character ${ch(c)} where a value was expected`);
-  };
-
-  /** Scan a string starting at the quote at i; returns an error or null (i is left after the closing quote). */
-  const scanString = (): { pos: number; reason: string } | null => {
-    const start = i;
-    i++;
-    while (i < n) {
-      const c = text.charCodeAt(i);
-      if (c === 34) {
-        i++;
-        return null;
-      }
-      if (c < 32) return err(i, c === 10 || c === 13 ? 'a line break inside a string: close the string with " before the end of the line' : 'a control character inside a string');
-      if (c === 92) {
-        const e = text[i + 1];
-        if (e === 'u') {
-          if (!/^[0-9a-fA-F]{4}$/.test(text.slice(i + 2, i + 6))) return err(i, 'a \\u escape needs 4 hexadecimal digits');
-          i += 6;
-          continue;
-        }
-        if (e !== undefined && '"\\/bfnrt'.includes(e)) {
-          i += 2;
-          continue;
-        }
-        return err(i, `an unknown escape \\${e ?? ''} in a string (to write a backslash, write \\\\)`);
-      }
-      i++;
-    }
-    return err(start, 'a string is never closed: a closing " is missing');
-  };
-
-  const scanNumber = (): { pos: number; reason: string } | null => {
-    const start = i;
-    if (text[i] === '-') i++;
-    if (text.startsWith('Infinity', i)) return err(start, 'JSON has no Infinity: use a finite number (for no limit, leave "limits" out)');
-    if (text[i] === '0') {
-      i++;
-      if (i < n && text[i] >= '0' && text[i] <= '9') return err(start, 'a number must not start with 0 (write 7, not 07)');
-    } else if (i < n && text[i] >= '1' && text[i] <= '9') {
-      while (i < n && text[i] >= '0' && text[i] <= '9') i++;
-    } else return err(start, 'a "-" must be followed by digits');
-    if (text[i] === '.') {
-      i++;
-      if (!(i < n && text[i] >= '0' && text[i] <= '9')) return err(i, 'a number needs digits after its decimal point: write 1.0 or 1, not 1.');
-      while (i < n && text[i] >= '0' && text[i] <= '9') i++;
-    }
-    if (text[i] === 'e' || text[i] === 'E') {
-      i++;
-      if (text[i] === '+' || text[i] === '-') i++;
-      if (!(i < n && text[i] >= '0' && text[i] <= '9')) return err(i, 'a number needs digits after its exponent "e"');
-      while (i < n && text[i] >= '0' && text[i] <= '9') i++;
-    }
-    return null;
-  };
-
-  // The scanner alternates between "expect a value" and "after a value" states; objects push 123 and
-  // arrays 91 on `stack`, so deep nesting needs no recursion.
-  let expectKey = false;
-  for (;;) {
-    ws();
-    // --- expect a value (or, in an object after "{" or ",", a key)
-    if (expectKey) {
-      if (i >= n) return err(i, endReason());
-      const c = text[i];
-      if (c === '"') {
-        const e = scanString();
-        if (e) return e;
-      } else if (c === "'") return err(i, "names in JSON must use double quotes \"name\", not single quotes 'name'");
-      else if (c === '/') return badValue(i);
-      else if (/[A-Za-z_$]/.test(c)) return err(i, `a field name must be in double quotes, e.g. "${/^[\w$]+/.exec(text.slice(i, i + 40))?.[0] ?? c}"`);
-      else return err(i, `a field name in double quotes was expected; got ${ch(c)}`);
-      ws();
-      if (text[i] !== ':') return i >= n ? err(i, endReason()) : err(i, `a ${ch(':')} was expected after the field name; got ${ch(text[i])}`);
-      i++;
-      ws();
-      expectKey = false;
-    }
-    if (i >= n) return err(i, endReason());
-    const c = text[i];
-    if (c === '{') {
-      i++;
-      ws();
-      if (text[i] === '}') i++;
-      else {
-        stack.push(123);
-        expectKey = true;
-        continue;
-      }
-    } else if (c === '[') {
-      i++;
-      ws();
-      if (text[i] === ']') i++;
-      else {
-        stack.push(91);
-        continue;
-      }
-    } else if (c === '"') {
-      const e = scanString();
-      if (e) return e;
-    } else if (c === '-' || (c >= '0' && c <= '9')) {
-      const e = scanNumber();
-      if (e) return e;
-    } else if (text.startsWith('true', i)) i += 4;
-    else if (text.startsWith('false', i)) i += 5;
-    else if (text.startsWith('null', i)) i += 4;
-    else return badValue(i);
-
-    // --- after a value: a comma, a closer, or the end
-    for (;;) {
-      ws();
-      if (stack.length === 0) {
-        return i >= n ? null : err(i, `extra text after the end of the JSON value (only one top-level {…} is allowed); got ${ch(text[i])}`);
-      }
-      if (i >= n) return err(i, endReason());
-      const top = stack[stack.length - 1];
-      const closer = top === 123 ? '}' : ']';
-      const c = text[i];
-      if (c === closer) {
-        i++;
-        stack.pop();
-        continue;
-      }
-      if (c === ',') {
-        const comma = i;
-        i++;
-        ws();
-        if (text[i] === '}' || text[i] === ']') return err(comma, 'a comma after the last item is not allowed in JSON; remove it');
-        if (top === 123) expectKey = true;
-        break;
-      }
-      if (c === '}' || c === ']') return err(i, `${ch(c)} does not match the ${ch(top === 123 ? '{' : '[')} it closes; expected ${ch(closer)}`);
-      if (c === '/') return badValue(i);
-      return err(i, `a ${ch(',')} or ${ch(closer)} was expected after the ${top === 123 ? 'field value' : 'list item'} (is a comma missing?); got ${ch(c)}`);
-    }
-  }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Small helpers
-
 function isPlainObject(v: unknown): v is Record<string, unknown> {
   return typeof v === 'object' && v !== null && !Array.isArray(v) && !ArrayBuffer.isView(v);
 }
 
 function has(obj: Record<string, unknown>, key: string): boolean {
   return Object.prototype.hasOwnProperty.call(obj, key);
-}
-
-/** One character of JSON text, shown in backticks (a quote inside quotes would read badly). */
-function ch(c: string): string {
-  return `\`${c}\``;
-}
-
-/** A string in double quotes, shortened past 60 characters. */
-function quote(s: string): string {
-  return JSON.stringify(s.length > 60 ? `${s.slice(0, 57)}…` : s);
-}
-
-function formatCount(n: number): string {
-  return String(n).replace(/\B(?=(\d{3})+(?!\d))/g, ',');
-}
-
-/** A short, readable description of any value, for "got …" (never "undefined" or "[object Object]"). */
-function describe(v: unknown, depth = 0): string {
-  if (v === undefined) return depth === 0 ? 'nothing' : 'empty';
-  if (v === null) return 'null';
-  switch (typeof v) {
-    case 'number':
-      return String(v);
-    case 'string':
-      return quote(v);
-    case 'boolean':
-      return String(v);
-    case 'bigint':
-      return `the big integer ${String(v)}`;
-    case 'function':
-      return 'a function';
-    case 'symbol':
-      return 'a symbol';
-  }
-  if (Array.isArray(v)) {
-    if (v.length === 0) return depth === 0 ? 'an empty list []' : '[]';
-    if (depth >= 2) return '[…]';
-    const shown: string[] = [];
-    for (let k = 0; k < Math.min(v.length, 6); k++) shown.push(describe(v[k], depth + 1));
-    if (v.length > 6) shown.push(`… ${formatCount(v.length)} items in all`);
-    return `[${shown.join(', ')}]`;
-  }
-  if (ArrayBuffer.isView(v)) return `a ${v.constructor?.name ?? 'typed array'}`;
-  if (depth > 0) return '{…}';
-  let keys: string[] = [];
-  try {
-    keys = Object.keys(v as object);
-  } catch {
-    return 'an object';
-  }
-  if (keys.length === 0) return 'an empty object {}';
-  const shown = keys.slice(0, 5).map(quote).join(', ');
-  return `an object with ${shown}${keys.length > 5 ? `, … (${formatCount(keys.length)} fields)` : ''}`;
-}
-
-/** The candidate within edit distance 2 (1 for short words) of `word`, if exactly one is closest. */
-function closest(word: string, candidates: readonly string[]): string | undefined {
-  const w = word.toLowerCase();
-  const limit = w.length <= 4 ? 1 : 2;
-  let best: string | undefined;
-  let bestD = limit + 1;
-  for (const c of candidates) {
-    if (Math.abs(c.length - w.length) > limit) continue;
-    const d = editDistance(w, c.toLowerCase(), limit);
-    if (d < bestD) {
-      bestD = d;
-      best = c;
-    }
-  }
-  return best;
-}
-
-/** Levenshtein distance, giving up (returning limit + 1) once it must exceed `limit`. */
-function editDistance(a: string, b: string, limit: number): number {
-  if (a === b) return 0;
-  let prev = new Array<number>(b.length + 1);
-  let cur = new Array<number>(b.length + 1);
-  for (let j = 0; j <= b.length; j++) prev[j] = j;
-  for (let i = 1; i <= a.length; i++) {
-    cur[0] = i;
-    let rowMin = cur[0];
-    for (let j = 1; j <= b.length; j++) {
-      const cost = a.charCodeAt(i - 1) === b.charCodeAt(j - 1) ? 0 : 1;
-      cur[j] = Math.min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + cost);
-      if (cur[j] < rowMin) rowMin = cur[j];
-    }
-    if (rowMin > limit) return limit + 1;
-    [prev, cur] = [cur, prev];
-  }
-  return prev[b.length];
 }
