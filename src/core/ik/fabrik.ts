@@ -117,6 +117,7 @@ import { leaveSaddleAfter, type SaddleScratch } from './layers/saddleEscape';
 import { DEFAULT_OPTIONS, createLayerTrace, resetLayerTrace, type IkProblem, type Solver, type SolverOptions, type StepTrace } from './types';
 import { createExtrapolation, extrapolate, restoreFrames, saveFrames, type Extrapolation } from './layers/extrapolate';
 import { createLectureFabrik, lectureFabrikStep, lectureFabrikSupport, type LectureFabrik } from './lecture/fabrik';
+import { gatherHingeSums, hingeBackwardPass, hingeForwardPass, hingePathOf, type HingePath } from './fabrikHinges';
 
 /** Step 5 (see the top): an iteration that removed less than this share of the error gets the effectors' sweep. */
 const GAP = 0.1;
@@ -179,6 +180,8 @@ export interface FabrikWorkspace {
   builtGoals: Int32Array;
   /** the lecture variant's points and state (./lecture/fabrik.ts), or null where it does not apply */
   lecture: LectureFabrik | null;
+  /** one path of hinges to the goals' effector: the passes on flat arrays (./fabrikHinges.ts), else null */
+  hinges: HingePath | null;
 }
 
 /** Number of points in the trace's position arrays: each joint's origin, then each effector. */
@@ -215,6 +218,7 @@ export function createFabrikWorkspace(problem: IkProblem): FabrikWorkspace {
     plainFrames: extrapolation.frames,
     startFrames: [new Float64Array(16 * nJ), new Float64Array(16 * nJ), new Float64Array(16 * nE)],
     lecture: null,
+    hinges: null,
     trace: {
       solver: 'fabrik', variant: 'lecture', errorBefore: 0, errorAfter: 0, orientationErrorAfter: 0, saddle: false, layers: createLayerTrace(),
       fabrik: { forward: new Float64Array(3 * nPoints), backward: new Float64Array(3 * nPoints) },
@@ -248,6 +252,7 @@ function buildTree(problem: IkProblem, ws: FabrikWorkspace): void {
   ws.effectorStart[nJ] = e;
   ws.builtGoals = Int32Array.from(problem.goals, (g) => g.effector);
   ws.lecture = lectureFabrikSupport(problem) === null ? createLectureFabrik(problem) : null;
+  ws.hinges = hingePathOf(problem, ws.active, ws.childStart, ws.effectorStart);
 }
 
 function hasOrientationGoal(problem: IkProblem): boolean {
@@ -287,19 +292,26 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, optio
   recordDistance(problem, trace, false);
   ws.qStart.set(sk.q);
   saveFrames(sk, ws.startFrames);
-  forwardPass(problem, ws);
-  // 2. the reference pose of the backward fit: the forward pass's own pose if it is one configuration
-  // of the chain (then where its base is does not matter), else forward kinematics of the new variables
-  const fwd = trace.fabrik!.forward;
-  let X = fwd;
-  if (!ws.exact[0]) {
-    sk.forward();
-    referenceFromFrames(sk, ws);
-    X = ws.refPoints;
+  const fwd = trace.fabrik!.forward, hp = ws.hinges;
+  if (hp !== null) {
+    // one path of hinges: steps 1–3 in each joint's own frame (./fabrikHinges.ts), the same numbers
+    hingeForwardPass(problem, hp, ws.effectorsOn[ws.effectorStart[hp.joints[0]]], fwd);
+    gatherHingeSums(problem, hp, hp.frames, fwd, fwd, ws.effectorStart, ws.effectorsOn, false);
+    hingeBackwardPass(problem, hp, hp.frames, ws.active);
+  } else {
+    forwardPass(problem, ws);
+    // 2. the reference pose of the backward fit: the forward pass's own pose if it is one configuration
+    // of the chain (then where its base is does not matter), else forward kinematics of the new variables
+    let X = fwd;
+    if (!ws.exact[0]) {
+      sk.forward();
+      referenceFromFrames(sk, ws);
+      X = ws.refPoints;
+    }
+    gatherSums(problem, ws, X);
+    // 3. the backward pass writes the skeleton's frames as it goes (forward kinematics of the new q)
+    backwardPass(problem, ws);
   }
-  gatherSums(problem, ws, X);
-  // 3. the backward pass writes the skeleton's frames as it goes (forward kinematics of the new q)
-  backwardPass(problem, ws);
   recordDistance(problem, trace, true);
   // 5. where the two passes are caught in a gap (little or no progress), the effectors' own sweep
   if (options.fabrikGapSweep && !(trace.errorAfter < (1 - GAP) * trace.errorBefore)) {
@@ -337,9 +349,16 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, optio
  * the effectors end closer than after the two passes, else the two passes' result.
  */
 function reachSweep(problem: IkProblem, ws: FabrikWorkspace): void {
-  const sk = problem.skeleton;
+  const sk = problem.skeleton, hp = ws.hinges;
   sk.q.set(ws.qStart);
   restoreFrames(sk, ws.startFrames);
+  if (hp !== null) {
+    // the reference: the start's own frames and points
+    recordPositions(sk, ws.refPoints);
+    gatherHingeSums(problem, hp, ws.startFrames[1], ws.refPoints, ws.trace.fabrik!.forward, ws.effectorStart, ws.effectorsOn, true);
+    hingeBackwardPass(problem, hp, ws.startFrames[1], ws.active);
+    return;
+  }
   referenceFromFrames(sk, ws);
   gatherSums(problem, ws, ws.refPoints, true);
   backwardPass(problem, ws);
@@ -610,6 +629,8 @@ function leverTurn(): void {
  * half a turn about an axis normal to it.
  */
 function turnBall(T: Float64Array, b: number): void {
+  // (the target on the pivot: no direction to turn toward; see turnInner)
+  if (!canSteer(lever, 3, null)) { vec[0] = vec[1] = vec[2] = 0; return; }
   const ox = pivot[0], oy = pivot[1], oz = pivot[2];
   const rx = lever[0] - ox, ry = lever[1] - oy, rz = lever[2] - oz;
   const dx = lever[3] - ox, dy = lever[4] - oy, dz = lever[5] - oz;
@@ -682,6 +703,10 @@ function turnInner(problem: IkProblem, ws: FabrikWorkspace, j: number, variable:
   // the world axis, turned with the outer side
   worldDirection(axisW, 0, sk.jointFrame, j, sk.axis, ws.inner, b);
   if (!findInnerLever(sk, ws.inner, b, j, false, axisW)) return;
+  // the lever's old place on the axis line (the pass moved the chain by a link's length along
+  // itself, as on a straight chain with the target at a joint): no direction to turn toward, and
+  // rounding would pick one (half a turn as often as none)
+  if (!canSteer(lever, 3, axisW)) return;
   leverTurn();
   // the variable becomes q − φ: keep it within [lower, upper]
   limitTurn(sk, variable, true);
