@@ -26,6 +26,7 @@ import { RacePanel, SceneOptions, helpDialog } from '../ui/scenePanels';
 import { Announcer } from '../ui/messages';
 import { decodeState, encodeState, type LinkState } from '../ui/urlState';
 import { loadStoredChains } from '../ui/storage';
+import { fetchUrdf, installDropZone } from '../ui/urdfImport';
 import { num } from '../ui/format';
 
 /** The scripting interface (documented in src/app/README-scripting.md). */
@@ -142,6 +143,9 @@ async function start(): Promise<void> {
   // focus the scene without touching the URL's fragment (it carries an imported chain: #cd=…)
   const skip = h('a', { class: 'kp-skip', href: '#scene', onclick: (e: Event) => { e.preventDefault(); scene.el.focus(); } }, 'Skip to the scene');
   app.replaceChildren(skip, header, main, help, announcer.el);
+  // a file dropped anywhere on the page is imported by the chain editor (shown open for it)
+  editor.onReveal = () => { if (!editorSection.open) editorSection.open = true; };
+  installDropZone(app, (files) => void editor.importFiles(files, 'drop'));
 
   // ── chain menu (presets, then the user's chains) ──
   let stored = loadStoredChains();
@@ -300,7 +304,12 @@ async function start(): Promise<void> {
   const { state, messages } = await decodeState(location.search.slice(1), location.hash);
   const config: LoadConfig = {};
   let chainData: ChainDescription | undefined;
-  if (state.chainText !== undefined) {
+  // urdf=<path>: a robot file of this site, fetched and converted (the converter's chunk loads now)
+  const urdfNotes: string[] = [];
+  if (state.urdf !== undefined) {
+    try { const r = await fetchUrdf(state.urdf); chainData = r.chain; urdfNotes.push(...r.notes); }
+    catch (e) { messages.push(`${errorMessage(e)}${state.chain && isPreset(state.chain) ? '' : ' Showing the default chain.'}`); }
+  } else if (state.chainText !== undefined) {
     try { chainData = parseUserChain(state.chainText, 'the link'); } catch (e) { messages.push(`The chain in the link is not valid: ${errorMessage(e)} Showing the default chain.`); }
   } else if (state.chain?.startsWith('imported:')) {
     chainData = stored.chains.find((d) => `imported:${d.name}` === state.chain);
@@ -326,6 +335,7 @@ async function start(): Promise<void> {
     // many problems at once: one message listing them all (the banner shows three at a time)
     if (messages.length > 2) c.message(`Opening this page found ${messages.length} problems; the rest of the link was used:\n${messages.join('\n')}`);
     else for (const m of messages) c.message(m);
+    if (urdfNotes.length) c.message(`Notes on the URDF “${state.urdf?.split('/').pop()?.slice(0, 60)}”:\n${urdfNotes.join('\n')}`, 'info');
     c.flush();
   });
 

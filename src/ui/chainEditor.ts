@@ -1,24 +1,38 @@
 /**
- * The chain editor: import a chain file (or paste its JSON), export the chain shown, and edit one
- * joint's type, axis, origin and limits. Every edit is validated by the core (validateChain); an
+ * The chain editor: import a chain file or a URDF robot (or paste a chain's JSON), export the chain
+ * shown, and edit one joint's type, axis, origin and limits. Every edit is validated by the core (validateChain); an
  * invalid chain gets the validator's message here, in the editor, and the previous chain stays.
  * Edited and imported chains are stored in this browser (./storage.ts) and listed in the Chain menu;
  * text typed in the JSON box but not applied yet is kept there too (a draft), restored after a reload,
  * and never overwritten by a change of chain. Messages appear right under the button that was used.
+ *
+ * A URDF (picked, or dropped anywhere on the page: ./urdfImport.ts) is converted by the core's
+ * converter, loaded on demand; its notes (meshes not loaded, mimic joints frozen) are shown once, with
+ * the result. A robot with several leaf links has an effector, and a target, on each: before such a
+ * robot is applied the editor lists its effectors, and the ones left unticked are removed (a gripper's
+ * two fingers may become one tool point).
  */
 import type { Controller } from '../app/controller';
 import type { ChainDescription, JointDescription, JointType } from '../core/chain/types';
 import { JOINT_DOF, JOINT_TYPES } from '../core/chain/types';
 import { ChainError, formatErrors, validateChain, MAX_CHAIN_TEXT_LENGTH } from '../core/chain/validate';
-import { MAX_PLAYGROUND_JOINTS, parseUserChain } from '../app/chains';
+import { MAX_PLAYGROUND_JOINTS, parseUserChain, errorMessage } from '../app/chains';
 import { h, icon, setText, uid } from './dom';
 import { loadDraft, saveDraft, storeChain } from './storage';
 import { parseNumber } from './urlState';
+import { MAX_IMPORT_BYTES, convertUrdfText, isNeitherChainNorUrdf, isUrdf, shortName, type UrdfImport } from './urdfImport';
+
+/** How a file came in: the Import file… button, or dropped on the page. */
+export type ImportVia = 'picker' | 'drop';
 
 export class ChainEditor {
   readonly el: HTMLElement;
   private readonly status: HTMLElement;
   private readonly errors: HTMLElement;
+  /** the URDF converter's notes for the import just made */
+  private readonly notes: HTMLElement;
+  /** an imported robot with several effectors, shown for review before it is applied */
+  private readonly review: HTMLElement;
   /** errors + status, moved next to the actions that were used */
   private readonly feedback: HTMLElement;
   private readonly importActions: HTMLElement;
@@ -44,12 +58,16 @@ export class ChainEditor {
   private textFor: unknown = null;
   /** called after a chain was applied (to refresh the Chain menu) */
   onStored: () => void = () => {};
+  /** called when a dropped file needs the editor on screen (to open its panel) */
+  onReveal: () => void = () => {};
 
   constructor(private readonly c: Controller) {
     const errId = uid('editor-err');
     this.errors = h('div', { id: errId, class: 'kp-editor-errors', role: 'alert' });
     this.status = h('p', { class: 'kp-editor-status', role: 'status' });
-    this.file = h('input', { type: 'file', accept: '.json,application/json', class: 'kp-sr-only', tabindex: -1, 'aria-hidden': 'true' });
+    this.notes = h('ul', { class: 'kp-editor-notes', 'aria-label': 'Notes on the import' });
+    this.review = h('div', { class: 'kp-editor-review', hidden: true });
+    this.file = h('input', { type: 'file', accept: '.json,.urdf,.xml,application/json,application/xml,text/xml', class: 'kp-sr-only', tabindex: -1, 'aria-hidden': 'true' });
     this.file.addEventListener('change', () => void this.importFile());
     const textId = uid('chain-json');
     this.text = h('textarea', { id: textId, class: 'kp-textarea', rows: 8, spellcheck: 'false', autocomplete: 'off', 'aria-describedby': errId });
@@ -63,9 +81,9 @@ export class ChainEditor {
     this.pitch = text('m per rad (screw only)');
     this.limits = text('min, max; min, max … (empty: none)');
     this.name = text('chain name');
-    this.feedback = h('div', { class: 'kp-editor-feedback' }, this.errors, this.status);
+    this.feedback = h('div', { class: 'kp-editor-feedback' }, this.errors, this.status, this.notes);
     this.importActions = h('div', { class: 'kp-editor-actions' },
-      h('button', { type: 'button', class: 'kp-btn kp-btn-small', onclick: () => this.file.click() }, icon('upload'), h('span', { class: 'kp-btn-label' }, 'Import file…')),
+      h('button', { type: 'button', class: 'kp-btn kp-btn-small', title: 'Import a chain (.json) or a robot (.urdf); you can also drop the file on the page', onclick: () => this.file.click() }, icon('upload'), h('span', { class: 'kp-btn-label' }, 'Import file…')),
       h('button', { type: 'button', class: 'kp-btn kp-btn-small', onclick: () => this.exportFile() }, icon('download'), h('span', { class: 'kp-btn-label' }, 'Export JSON')),
       this.file);
     this.jointActions = h('div', { class: 'kp-editor-actions' }, h('button', { type: 'button', class: 'kp-btn kp-btn-small kp-btn-primary', onclick: () => this.applyJoint() }, h('span', { class: 'kp-btn-label' }, 'Apply to joint')));
@@ -74,6 +92,7 @@ export class ChainEditor {
       h('button', { type: 'button', class: 'kp-btn kp-btn-small', onclick: () => this.revertText() }, h('span', { class: 'kp-btn-label' }, 'Revert text')));
     this.el = h('div', { class: 'kp-editor' },
       this.importActions,
+      this.review,
       h('h3', { class: 'kp-subhead' }, 'Edit a joint'),
       field('Joint', this.joint),
       h('div', { class: 'kp-editor-grid' },
@@ -172,11 +191,12 @@ export class ChainEditor {
     this.limits.value = j.limits ? j.limits.map((l) => l.join(', ')).join('; ') : '';
   }
 
-  /** Shows a message right under `near` (the actions that were used), and scrolls it into view. */
-  private show(errors: string, ok = '', near: HTMLElement = this.textActions, scroll = true): void {
+  /** Shows a message (and notes) right under `near` (the actions that were used), and scrolls it into view. */
+  private show(errors: string, ok = '', near: HTMLElement = this.textActions, scroll = true, notes: readonly string[] = []): void {
     if (this.feedback.previousElementSibling !== near) near.after(this.feedback);
     setText(this.errors, errors);
     setText(this.status, ok);
+    this.notes.replaceChildren(...notes.map((n) => h('li', {}, n)));
     if (scroll && (errors || ok) && this.el.closest('details')?.open) this.feedback.scrollIntoView?.({ block: 'nearest' });
   }
 
@@ -227,21 +247,102 @@ export class ChainEditor {
   }
 
   private async importFile(): Promise<void> {
-    const f = this.file.files?.[0];
+    const files = Array.from(this.file.files ?? []);
     this.file.value = '';
+    await this.importFiles(files, 'picker');
+  }
+
+  /**
+   * Imports a file: a URDF (by its name or content) is converted, anything else is read as a chain
+   * file. Problems are shown under Import file… (and, for a dropped file, over the scene too, where
+   * the user is looking); the chain shown stays.
+   */
+  async importFiles(files: readonly File[], via: ImportVia): Promise<void> {
+    const f = files[0];
     if (!f) return;
-    if (f.size > 32 * 1024 * 1024) return this.show(`The file "${f.name.slice(0, 60)}" is ${Math.round(f.size / 1048576)} MB; a chain file is at most 32 MB.`, '', this.importActions);
+    const dropped = via === 'drop';
+    if (dropped) this.onReveal();
+    this.closeReview();
+    const name = shortName(f.name);
+    const fail = (message: string) => { this.show(message, '', this.importActions); if (dropped) this.c.message(message); };
+    const more = files.length > 1 ? ` ${files.length} files were dropped; only the first was read.` : '';
+    if (f.size > MAX_IMPORT_BYTES) return fail(`The file "${name}" is ${Math.round(f.size / 1048576)} MB; a chain file is at most 32 MB.`);
     let text: string;
-    try { text = await f.text(); } catch { return this.show(`The file "${f.name.slice(0, 60)}" could not be read.`, '', this.importActions); }
-    this.applyChain(text, `Imported "${f.name.slice(0, 60)}".`, f.name, this.importActions);
+    try { text = await f.text(); } catch { return fail(`The file "${name}" could not be read.`); }
+    if (isUrdf(f.name, text)) return this.importUrdf(text, f.name, dropped, more);
+    if (dropped && isNeitherChainNorUrdf(text)) return fail(`“${name}” is neither a chain nor a robot: the playground imports chains in the kinematics-chain/1 format (.json) and URDF robots (.urdf). The chain shown is unchanged.`);
+    const problem = this.applyChain(text, `Imported "${name}".${more}`, f.name, this.importActions);
+    if (dropped) this.c.message(problem ?? `Imported "${name}".`, problem ? 'error' : 'info');
+  }
+
+  /** A URDF: converted (the converter's chunk loads now), then applied, or first reviewed when it has several effectors. */
+  private async importUrdf(text: string, file: string, dropped: boolean, more: string): Promise<void> {
+    let r: UrdfImport;
+    try { r = await convertUrdfText(text, file); } catch (e) {
+      const message = `${errorMessage(e)} The chain shown is unchanged.`;
+      this.show(message, '', this.importActions);
+      if (dropped) this.c.message(message);
+      return;
+    }
+    const moving = r.chain.joints.filter((j) => j.type !== 'fixed').length;
+    const summary = `robot “${r.chain.name.slice(0, 60)}” from “${shortName(file)}”: ${r.chain.joints.length} joints (${moving} moving), ${r.chain.effectors.length === 1 ? 'one effector' : `${r.chain.effectors.length} effectors`}.${more}`;
+    if (r.chain.effectors.length > 1) {
+      this.openReview({ ...r, file }, summary);
+      if (dropped) this.c.message(`Read the ${summary} Choose its effectors in the Chain editor, then press Apply robot.`, 'info');
+      return;
+    }
+    const problem = this.applyChain(r.chain, `Imported the ${summary}`, file, this.importActions, false, r.notes);
+    if (dropped) this.c.message(problem ?? `Imported the ${summary}${r.notes.length ? ' Notes on the import are in the Chain editor.' : ''}`, problem ? 'error' : 'info');
+  }
+
+  /** The review of a robot with several effectors: one checkbox each; the unticked ones are removed on Apply robot. */
+  private openReview(r: UrdfImport & { file: string }, summary: string): void {
+    const boxes = r.chain.effectors.map((e) => h('input', { type: 'checkbox', checked: true, value: e.name }));
+    const apply = h('button', { type: 'button', class: 'kp-btn kp-btn-small kp-btn-primary' }, h('span', { class: 'kp-btn-label' }, 'Apply robot'));
+    const cancel = h('button', { type: 'button', class: 'kp-btn kp-btn-small' }, h('span', { class: 'kp-btn-label' }, 'Cancel import'));
+    const hint = h('p', { class: 'kp-editor-errors', role: 'alert' });
+    const kept = () => r.chain.effectors.filter((_, k) => boxes[k].checked);
+    const check = () => {
+      const none = kept().length === 0;
+      apply.disabled = none;
+      setText(hint, none ? 'Keep at least one effector: IK needs a point to move.' : '');
+    };
+    for (const b of boxes) b.addEventListener('change', check);
+    apply.addEventListener('click', () => {
+      const effectors = kept();
+      if (effectors.length === 0) return;
+      const removed = r.chain.effectors.length - effectors.length;
+      const chain: ChainDescription = { ...r.chain, effectors };
+      this.closeReview();
+      const which = removed ? ` Effector${removed === 1 ? '' : 's'} removed: ${r.chain.effectors.filter((e) => !effectors.includes(e)).map((e) => e.name).join(', ')}.` : '';
+      this.applyChain(chain, `Imported the ${summary}${which}`, r.file, this.importActions, false, r.notes);
+    });
+    cancel.addEventListener('click', () => { this.closeReview(); this.show('', `The robot from “${shortName(r.file)}” was not imported; the chain shown is unchanged.`, this.importActions); });
+    this.review.replaceChildren(
+      h('h3', { class: 'kp-subhead' }, 'Imported robot: check before applying'),
+      h('p', {}, `Read the ${summary} Each effector is a leaf link and gets a target of its own. Untick the ones you do not need (a gripper's two fingers can become one tool point), then apply.`),
+      h('fieldset', {}, h('legend', {}, 'Effectors (one target each)'),
+        ...r.chain.effectors.map((e, k) => h('label', { class: 'kp-check' }, boxes[k], h('span', {}, e.name, h('small', {}, ` on joint ${e.parent}`))))),
+      hint,
+      h('ul', { class: 'kp-editor-notes', 'aria-label': 'Notes on the import' }, ...r.notes.map((n) => h('li', {}, n))),
+      h('div', { class: 'kp-editor-actions' }, apply, cancel));
+    this.review.hidden = false;
+    this.show('', '', this.importActions, false);
+    if (this.el.closest('details')?.open) this.review.scrollIntoView?.({ block: 'nearest' });
+  }
+
+  private closeReview(): void {
+    this.review.hidden = true;
+    this.review.replaceChildren();
   }
 
   /**
    * Validates and loads a chain; on failure shows the validator's message under `near` and keeps
-   * the previous chain and the user's text. `fromText`: the JSON box was applied (its draft is done).
+   * the previous chain and the user's text. `fromText`: the JSON box was applied (its draft is done);
+   * `notes`: shown with the result (a URDF's). Returns the message shown on failure, else null.
    */
-  applyChain(input: unknown, ok: string, source?: string, near: HTMLElement = this.textActions, fromText = false): void {
-    const fail = (message: string) => this.show(message, '', near);
+  applyChain(input: unknown, ok: string, source?: string, near: HTMLElement = this.textActions, fromText = false, notes: readonly string[] = []): string | null {
+    const fail = (message: string) => { this.show(message, '', near); return message; };
     const joints = typeof input === 'object' && input && Array.isArray((input as { joints?: unknown }).joints) ? (input as { joints: unknown[] }).joints.length : 0;
     if (joints > MAX_PLAYGROUND_JOINTS) return fail(`This chain has ${joints.toLocaleString('en')} joints; the playground shows at most ${MAX_PLAYGROUND_JOINTS.toLocaleString('en')}.`);
     if (typeof input === 'string') {
@@ -252,12 +353,13 @@ export class ChainEditor {
     if (r.chain.joints.length > MAX_PLAYGROUND_JOINTS) return fail(`This chain has ${r.chain.joints.length.toLocaleString('en')} joints; the playground shows at most ${MAX_PLAYGROUND_JOINTS.toLocaleString('en')}.`);
     const stored = storeChain(r.chain);
     const kept = !fromText && this.dirty ? ' Your unapplied text in the JSON box was kept; Revert text shows this chain.' : '';
-    this.show('', `${stored ? `${ok} ${stored}` : `${ok} Saved in this browser as “${r.chain.name}”.`}${kept}`, near);
+    this.show('', `${stored ? `${ok} ${stored}` : `${ok} Saved in this browser as “${r.chain.name}”.`}${kept}`, near, true, notes);
     if (fromText) { this.restored = null; this.filled = this.text.value; this.filledName = this.name.value; window.clearTimeout(this.draftTimer); this.draftTimer = 0; saveDraft(null); }
     this.textFor = null;
     // the joint fields, Name and text are refilled as soon as the chain is loaded (not on the next
     // frame's change notice: a user, or a test, typing into a field by then would lose it)
     void this.c.load({ chainData: r.chain }).then(() => { this.update(); this.onStored(); if (this.el.closest('details')?.open) this.fillText(); });
+    return null;
   }
 
   private exportFile(): void {

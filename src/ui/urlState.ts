@@ -21,6 +21,11 @@ export interface LinkState {
   chainData?: ChainDescription;
   /** the chain data as JSON text (from the link, not yet validated) */
   chainText?: string;
+  /**
+   * `urdf=<path>`: a URDF file of this site to open, relative to the site's root (`urdf/ur5.urdf`);
+   * the page fetches and converts it (src/ui/urdfImport.ts), and writes the result as `cd`.
+   */
+  urdf?: string;
   solver?: SolverName;
   /**
    * `variant=lecture|enhanced|custom`: the preset of the layers; 'custom' carries every layer that
@@ -114,6 +119,7 @@ export function encodeStateSync(s: LinkState, packedChain?: string): string {
   const p = new URLSearchParams();
   p.set('v', String(LINK_VERSION));
   if (s.chain) p.set('chain', s.chain);
+  if (s.urdf) p.set('urdf', s.urdf);
   if (s.solver) p.set('solver', s.solver);
   if (s.variant) p.set('variant', s.variant);
   if (s.race && s.race.length > 1) p.set('race', s.race.join(','));
@@ -140,7 +146,7 @@ export function encodeStateSync(s: LinkState, packedChain?: string): string {
 /** The solver options a link may carry: the registry's (but `variant`, a key of its own), and the page's (registry.ts, ./params.ts). */
 const LINK_OPTIONS: readonly OptionSpec[] = [...Object.values(OPTIONS).filter((o) => o.key !== 'variant'), ITERATIONS_PER_FRAME];
 
-const KNOWN = new Set(['v', 'chain', 'cd', 'solver', 'variant', 'race', 'mode', 'q', 't', 'rpy', 'it', 'sub', 'lock', 'obstacles', 'obs', 'view', 'cam', 'theme', ...LINK_OPTIONS.map((x) => x.key as string), ...PAGE_OPTION_KEYS]);
+const KNOWN = new Set(['v', 'chain', 'cd', 'urdf', 'solver', 'variant', 'race', 'mode', 'q', 't', 'rpy', 'it', 'sub', 'lock', 'obstacles', 'obs', 'view', 'cam', 'theme', ...LINK_OPTIONS.map((x) => x.key as string), ...PAGE_OPTION_KEYS]);
 
 /** Reads a query string (and the fragment, for `cd`). Bad values are dropped with a message each. Never throws. */
 export async function decodeState(search: string, hash = ''): Promise<{ state: LinkState; messages: string[] }> {
@@ -178,6 +184,12 @@ export async function decodeState(search: string, hash = ''): Promise<{ state: L
       try { state.chainText = await unpackChain(cd); }
       catch { messages.push('The chain in the link is damaged (the link may have been cut short or edited), so it was left out.'); }
     }
+  }
+  const urdf = p.get('urdf');
+  if (urdf !== null) {
+    // a path on this site (checked again, against the page's origin, when it is fetched)
+    if (/^(?![a-z][\w+.-]*:|[/\\]{2})[^\s\\]{1,300}$/i.test(urdf)) state.urdf = urdf;
+    else messages.push(`The link's URDF ${JSON.stringify(urdf.slice(0, 60))} is not a path on this site (such as urdf/ur5.urdf), so it was not opened.`);
   }
   const solver = p.get('solver');
   if (solver !== null) {
