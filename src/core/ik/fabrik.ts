@@ -171,7 +171,7 @@ export interface FabrikWorkspace {
   qStart: Float64Array;
   qPlain: Float64Array;
   plainFrames: Float64Array[];
-  /** the skeleton's frames (joint, link, effector) at the iteration's start (step 5 starts there) */
+  /** the skeleton's frames (joint, link, effector) at the iteration's start, as step 5 on a hinge path uses them (its reference) */
   startFrames: Float64Array[];
   trace: StepTrace;
   /** for an iteration that made no progress: the way out of a saddle (jacobianCommon.ts leaveSaddle) */
@@ -290,13 +290,13 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, optio
   resetLayerTrace(layers);
   layers.jointFit = true;
   recordDistance(problem, trace, false);
+  // (q at the start, for steps 4 and 5; the frames there are forward kinematics of it, recomputed
+  // when step 5 needs them: that costs less than copying them on every iteration)
   ws.qStart.set(sk.q);
-  saveFrames(sk, ws.startFrames);
   const fwd = trace.fabrik!.forward, hp = ws.hinges;
   if (hp !== null) {
     // one path of hinges: steps 1–3 in each joint's own frame (./fabrikHinges.ts), the same numbers
-    hingeForwardPass(problem, hp, ws.effectorsOn[ws.effectorStart[hp.joints[0]]], fwd);
-    gatherHingeSums(problem, hp, hp.frames, fwd, fwd, ws.effectorStart, ws.effectorsOn, false);
+    hingeForwardPass(problem, hp, ws.effectorsOn[ws.effectorStart[hp.joints[0]]], fwd); // (and the fit's sums)
     hingeBackwardPass(problem, hp, hp.frames, ws.active);
   } else {
     forwardPass(problem, ws);
@@ -337,7 +337,7 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, optio
     leaveSaddleAfter(problem, trace, ws.saddle, options);
     if (trace.saddle) { layers.saddle = true; layers.saddleFrom = from; }
   } else trace.saddle = false;
-  recordPositions(sk, trace.fabrik!.backward);
+  if (detail) recordPositions(sk, trace.fabrik!.backward);
   trace.orientationErrorAfter = maxOrientationError(problem);
   return trace;
 }
@@ -351,9 +351,10 @@ export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, optio
 function reachSweep(problem: IkProblem, ws: FabrikWorkspace): void {
   const sk = problem.skeleton, hp = ws.hinges;
   sk.q.set(ws.qStart);
-  restoreFrames(sk, ws.startFrames);
+  sk.forward();
   if (hp !== null) {
-    // the reference: the start's own frames and points
+    // the reference: the start's own frames (a copy: the pass rewrites the skeleton's) and points
+    ws.startFrames[1].set(sk.linkFrame);
     recordPositions(sk, ws.refPoints);
     gatherHingeSums(problem, hp, ws.startFrames[1], ws.refPoints, ws.trace.fabrik!.forward, ws.effectorStart, ws.effectorsOn, true);
     hingeBackwardPass(problem, hp, ws.startFrames[1], ws.active);
