@@ -50,7 +50,8 @@ export function oursAdapter(name: SolverName, variant: Variant | null, chain: Ch
     skeleton: sk,
     problems,
     solve(i) {
-      sk.setQ(zeros);
+      // the straight start; solve() itself clamps q and runs forward kinematics first (setQ would run them twice)
+      sk.q.set(zeros);
       const r = solve(problems[i], solver, opts, { workspace });
       lastError = r.positionError;
       return r.iterations;
