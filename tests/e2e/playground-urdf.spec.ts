@@ -8,6 +8,7 @@
  * only when a URDF is imported.
  */
 import { test, expect, type Page } from '@playwright/test';
+import AxeBuilder from '@axe-core/playwright';
 import { mkdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { convertUrdf } from '../../src/core/chain/urdf';
@@ -378,6 +379,9 @@ test.describe('URDF import in the playground', () => {
       await e.review.scrollIntoViewIfNeeded();
       await expect(e.review).toBeInViewport();
       await page.screenshot({ path: join(SHOTS, `editor-review-${label}.png`) });
+      // the review is usable with assistive technology: axe finds nothing serious in the editor
+      const axe = await new AxeBuilder({ page }).include('#panel-editor').analyze();
+      expect(axe.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => `${v.id}: ${v.help}`)).toEqual([]);
       await e.review.getByRole('button', { name: 'Apply robot' }).click();
       await expect.poll(async () => (await state(page)).chain).toBe('imported:gripper_arm');
       await expect(page.locator('#panel-editor .kp-editor-feedback .kp-editor-notes')).toBeInViewport();
