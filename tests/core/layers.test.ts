@@ -19,6 +19,7 @@ import {
   type GoalInput, type LayerKey, type LayerTrace, type Obstacle, type SolveResult, type SolverName, type SolverOptions, type StepTrace,
 } from '../../src/core/ik/index';
 import { createCcdWorkspace, enhancedCcdSweep } from '../../src/core/ik/ccd';
+import { LiveRecovery, describeRecovery } from '../../src/core/ik/layers/recovery';
 import { lectureCcdSweep } from '../../src/core/ik/lecture/ccd';
 import { loadChain } from '../helpers/chains';
 
@@ -363,6 +364,46 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
     expect(on.result.status).toBe('converged');
     expect(anyLayer(on, (l) => l.gapSwept)).toBe(true);
     expect(notedLayers(on).has('fabrikGapSweep')).toBe(true);
+  },
+
+  recovery: () => {
+    // live IK (the playground's loop, around the steps, not solve()): the enhanced DLS on a Panda pose,
+    // from the page's default pose, stalls short of it; with the layer, the searches reach it. The
+    // layer's report (LiveRecovery.report, describeRecovery) names the search that did.
+    const chain = loadChain('panda');
+    const target = new Skeleton(chain);
+    target.setQ([0.271, -0.781, 2.499, -1.549, 0.978, 1.068, -1.393]);
+    const f = target.effectorFrame;
+    const goal = { position: [f[12], f[13], f[14]], rotation: [f[0], f[4], f[8], f[1], f[5], f[9], f[2], f[6], f[10]] };
+    expect(SOLVER_INFO.dls.layers).toContain('recovery');
+    const live = (options: SolverOptions) => {
+      const sk = new Skeleton(chain);
+      sk.setQ(new Float64Array(sk.dof).fill(1.2 / 7));
+      const problem = makeProblem(sk, [goal]);
+      const ws = SOLVERS.dls.createWorkspace(problem, options);
+      const recovery = layerOn(options, 'recovery') ? new LiveRecovery(problem, SOLVERS.dls, options) : null;
+      recovery?.rememberPose();
+      let slow = 0, best = Infinity, error = Infinity;
+      for (let k = 0; k < 1000 && slow < options.stallIterations; k++) {
+        const t = SOLVERS.dls.step(problem, ws, options);
+        error = t.errorAfter + t.orientationErrorAfter;
+        if (t.errorAfter <= options.tolerance && t.orientationErrorAfter <= options.orientationTolerance) return { stalled: false, reached: true, recovery };
+        slow = best - error <= options.stallThreshold * best ? slow + 1 : 0;
+        best = Math.min(best, error);
+      }
+      recovery?.begin();
+      while (recovery?.report.state === 'searching') recovery.search(1000, performance.now());
+      return { stalled: true, reached: recovery?.report.state === 'recovered', recovery };
+    };
+    const offOptions = withDefaults({ ...ENHANCED, recovery: LAYERS.recovery.off as boolean }), onOptions = withDefaults({ ...ENHANCED, recovery: LAYERS.recovery.on as boolean });
+    expect(layerOn(offOptions, 'recovery')).toBe(false);
+    expect(layerOn(onOptions, 'recovery')).toBe(true);
+    const off = live(offOptions), on = live(onOptions);
+    expect(off.stalled).toBe(true);
+    expect(off.reached).toBe(false);
+    expect(on.stalled).toBe(true);
+    expect(on.reached).toBe(true);
+    expect(describeRecovery(on.recovery!.report)).toMatch(/^reached by (continuing from the nearest solution|moving away from limits|restart \d+ of \d+ from a spread start)/);
   },
 };
 

@@ -19,7 +19,7 @@ export const VARIANTS: readonly Variant[] = ['lecture', 'enhanced'];
 export type LayerKey =
   | 'restarts' | 'ccdLookahead' | 'ccdReverseSweep' | 'ccdExtrapolate' | 'limitWrap' | 'saddleEscape' | 'obstacleAvoidance'
   | 'lineSearch' | 'newtonStretch' | 'limitBlocking' | 'adaptiveDamping' | 'maxStep' | 'clampDistance'
-  | 'fabrikJointFit' | 'fabrikExtrapolate' | 'fabrikGapSweep';
+  | 'fabrikJointFit' | 'fabrikExtrapolate' | 'fabrikGapSweep' | 'recovery';
 
 export type OptionKey = keyof SolverOptions;
 type OptionValue = number | string | boolean;
@@ -41,14 +41,14 @@ export interface SolverInfo {
 /** The loop's options, read by every iterative solver through solve(). */
 export const LOOP_OPTIONS: readonly OptionKey[] = ['maxIterations', 'tolerance', 'orientationTolerance', 'stallIterations', 'stallThreshold', 'seed'];
 
-const JACOBIAN_LAYERS: readonly LayerKey[] = ['lineSearch', 'newtonStretch', 'saddleEscape', 'limitBlocking', 'limitWrap', 'maxStep', 'clampDistance', 'restarts'];
+const JACOBIAN_LAYERS: readonly LayerKey[] = ['lineSearch', 'newtonStretch', 'saddleEscape', 'limitBlocking', 'limitWrap', 'maxStep', 'clampDistance', 'restarts', 'recovery'];
 
 export const SOLVER_INFO: Readonly<Record<SolverName, SolverInfo>> = {
   analytic: { name: 'analytic', label: 'Analytic (two-link)', short: 'Analytic', iterative: false, params: ['elbow'], layers: [] },
   ccd: {
     name: 'ccd', label: 'Cyclic coordinate descent (CCD)', short: 'CCD', iterative: true,
     params: ['damping', 'overshoot'],
-    layers: ['ccdLookahead', 'ccdReverseSweep', 'ccdExtrapolate', 'limitWrap', 'saddleEscape', 'obstacleAvoidance', 'restarts'],
+    layers: ['ccdLookahead', 'ccdReverseSweep', 'ccdExtrapolate', 'limitWrap', 'saddleEscape', 'obstacleAvoidance', 'restarts', 'recovery'],
   },
   'jacobian-transpose': {
     name: 'jacobian-transpose', label: 'Jacobian transpose', short: 'Transpose', iterative: true,
@@ -68,7 +68,7 @@ export const SOLVER_INFO: Readonly<Record<SolverName, SolverInfo>> = {
   },
   fabrik: {
     name: 'fabrik', label: 'FABRIK', short: 'FABRIK', iterative: true,
-    params: [], layers: ['fabrikJointFit', 'fabrikExtrapolate', 'fabrikGapSweep', 'saddleEscape', 'restarts'],
+    params: [], layers: ['fabrikJointFit', 'fabrikExtrapolate', 'fabrikGapSweep', 'saddleEscape', 'restarts', 'recovery'],
   },
 };
 
@@ -197,6 +197,10 @@ export const OPTIONS: Readonly<Record<OptionKey, OptionSpec>> = specs([
     key: 'fabrikGapSweep', label: 'Effector sweep across a gap', help: '', ...ON_OFF,
     layer: { label: 'Effector sweep across a gap', help: 'Where the two passes undo each other, a backward sweep that fits the effectors alone to their targets.', off: false, on: true, requires: 'fabrikJointFit' },
   },
+  {
+    key: 'recovery', label: 'Live-IK recovery', help: '', ...ON_OFF,
+    layer: { label: 'Live-IK recovery', help: 'Live IK stalled short of the target: continue from the last pose that reached its target, move away from limits and singular poses in the null space, then restart from spread-out poses; the status says which.', off: false, on: true },
+  },
 ]);
 
 function specs(list: Omit<OptionSpec, 'default'>[]): Record<OptionKey, OptionSpec> {
@@ -233,6 +237,7 @@ export const ENHANCED_PRESET: Readonly<Partial<SolverOptions>> = {
   fabrikJointFit: true,
   fabrikExtrapolate: true,
   fabrikGapSweep: true,
+  recovery: true,
 };
 
 /** The options of a variant's preset, complete. */
@@ -276,13 +281,13 @@ export function layerOn(options: SolverOptions, key: LayerKey): boolean {
 
 /**
  * Whether every layer of `solver` is off: then the step is the lecture file's rule. (Restarts act in
- * solve(), around the steps, so they do not count here.)
+ * solve() and the recovery in live IK, around the steps, so they do not count here.)
  */
 export function lectureStep(solver: SolverName, options: SolverOptions): boolean {
   const layers = SOLVER_INFO[solver].layers;
   for (let k = 0; k < layers.length; k++) {
     const key = layers[k];
-    if (key !== 'restarts' && options[key] !== LAYERS[key].off) return false;
+    if (key !== 'restarts' && key !== 'recovery' && options[key] !== LAYERS[key].off) return false;
   }
   return true;
 }

@@ -112,6 +112,8 @@ export interface SolverOptions {
   fabrikExtrapolate: boolean;
   /** FABRIK (with the joint fit): where the passes are caught in a gap, a backward sweep of the effectors alone */
   fabrikGapSweep: boolean;
+  /** live IK (the playground's live loop, not solve()): a stalled run recovers by continuation, null-space motion and restarts (./layers/recovery.ts) */
+  recovery: boolean;
 }
 
 /**
@@ -159,6 +161,7 @@ export const DEFAULT_OPTIONS: Readonly<SolverOptions> = {
   fabrikJointFit: false,
   fabrikExtrapolate: false,
   fabrikGapSweep: false,
+  recovery: false,
 };
 
 /** One CCD joint update (lecture: "Cyclic Coordinate Descent"; Lander 1998). */
