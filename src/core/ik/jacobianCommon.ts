@@ -25,6 +25,23 @@
  * allocates nothing. The trace a step returns is the workspace's own object, overwritten by the next
  * step (copy it to keep it: ./history.ts does).
  *
+ * Allocation. V8 keeps a floating-point number in place only in a typed array, in a number field of
+ * an object, or in a register; elsewhere it is a "heap number" of its own, 16 bytes allocated. So the
+ * code of a step keeps its numbers out of three places:
+ * - arguments and return values of a function V8 does not inline: numbers go through the
+ *   workspace's fields and typed arrays instead;
+ * - a local variable that takes its value from two places (a sum or a running maximum carried around
+ *   a loop, or a value set in both branches of an `if`) in a function that runs only a few times a
+ *   step: V8's middle tier (Maglev) compiles such a function after a few hundred steps, the
+ *   optimising tier only after a few thousand, and Chromium's Maglev (since 2026, "phi untagging"
+ *   off) boxes such a variable at every assignment. So merit and the manipulability gather their
+ *   sums in the fields they end in (the functions with loops over the joints reach the optimising
+ *   tier soon and may use locals);
+ * - a local that merges a computed number with one read from the options: the options object's
+ *   number fields may be stored boxed (V8 gives a field the representation that fits every object of
+ *   its hidden class, ./registry.ts's OPTIONS share theirs), and the merge is then boxed too
+ *   (./lecture/transpose.ts, ./layers/saddleEscape.ts).
+ *
  * References
  * - [Buss] S. R. Buss, "Introduction to Inverse Kinematics with Jacobian Transpose, Pseudoinverse and
  *   Damped Least Squares methods", 2004/2009: §2 (the Jacobian, e = t − s), §4–§6 (the methods).
@@ -33,7 +50,7 @@
  */
 import { analyticJacobian } from '../chain/jacobian';
 import type { Skeleton } from '../chain/skeleton';
-import { choleskyFactor, jjt, manipulability, symmetricEigenvalues, type SvdWorkspace } from '../math/linalg';
+import { choleskyFactor, jjt, symmetricEigenvalues, type SvdWorkspace } from '../math/linalg';
 import { wrappingAngles } from './layers/limitWrap';
 import { LIMIT_PASSES, blockLimitPushers } from './layers/limitBlocking';
 import { SADDLE_PROGRESS, escapeSaddle } from './layers/saddleEscape';
@@ -372,24 +389,28 @@ export function merit(problem: IkProblem, ws: JacobianWorkspace): void {
   const sk = problem.skeleton;
   const F = sk.effectorFrame;
   const w = ws.rowScratch2;
-  let phi = 0, worst = 0, worstAngle = 0;
+  const trace = ws.trace;
+  // 2Φ, the largest squared distance and the largest angle are gathered in the fields they end in,
+  // not in local variables (see "Allocation" at the top)
+  ws.meritAfter = 0;
+  trace.errorAfter = 0;
+  trace.orientationErrorAfter = 0;
   for (let g = 0; g < problem.goals.length; g++) {
     const goal = problem.goals[g];
     const b = 16 * goal.effector;
     const dx = goal.position[0] - F[b + 12], dy = goal.position[1] - F[b + 13], dz = goal.position[2] - F[b + 14];
     const d2 = dx * dx + dy * dy + dz * dz;
-    phi += ws.goalClamp[g] * goal.positionWeight * goal.positionWeight * d2;
-    if (d2 > worst) worst = d2;
+    ws.meritAfter += ws.goalClamp[g] * goal.positionWeight * goal.positionWeight * d2;
+    if (d2 > trace.errorAfter) trace.errorAfter = d2; // (squared until the end)
     if (goal.rotation) {
       writeOrientationError(sk, goal, w, 0);
       const angle = orientationAngle[0];
-      phi += goal.orientationWeight * goal.orientationWeight * angle * angle;
-      if (angle > worstAngle) worstAngle = angle;
+      ws.meritAfter += goal.orientationWeight * goal.orientationWeight * angle * angle;
+      if (angle > trace.orientationErrorAfter) trace.orientationErrorAfter = angle;
     }
   }
-  ws.trace.errorAfter = Math.sqrt(worst);
-  ws.trace.orientationErrorAfter = worstAngle;
-  ws.meritAfter = 0.5 * phi;
+  trace.errorAfter = Math.sqrt(trace.errorAfter);
+  ws.meritAfter *= 0.5;
 }
 
 function scaleRows(J: Float64Array, r0: number, rows: number, n: number, w: number): void {
@@ -535,13 +556,20 @@ export function setManipulabilityFromGram(ws: JacobianWorkspace, gram: Float64Ar
   const { m, n } = ws;
   const record = ws.trace.jacobian;
   if (m > n || !choleskyFactor(work, gram, m)) { record.manipulability = 0; return; }
-  let w = 1;
-  for (let i = 0; i < m; i++) w *= work[i * m + i];
-  record.manipulability = w;
+  // Π Lᵢᵢ, multiplied up in the record's field (see "Allocation" at the top)
+  record.manipulability = 1;
+  for (let i = 0; i < m; i++) record.manipulability *= work[i * m + i];
 }
 
-/** The trace's manipulability from the singular values of the m×n J (../math/linalg.ts manipulability: Π σᵢ, 0 when m > n). */
+/**
+ * The trace's manipulability from the singular values of the m×n J: Π σᵢ, 0 when m > n (the formula
+ * of ../math/linalg.ts manipulability, multiplied up here in the record's field rather than returned
+ * by it: see "Allocation" at the top).
+ */
 export function setManipulabilityFromSigma(ws: JacobianWorkspace, sigma: Float64Array): void {
-  ws.trace.jacobian.manipulability = manipulability(sigma, ws.m, ws.n);
+  const record = ws.trace.jacobian;
+  if (ws.m > ws.n) { record.manipulability = 0; return; }
+  record.manipulability = 1;
+  for (let i = 0; i < sigma.length; i++) record.manipulability *= sigma[i];
 }
 

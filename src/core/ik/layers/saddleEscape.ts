@@ -12,7 +12,7 @@ import { beginJacobianStep, createJacobianWorkspace, merit, type JacobianWorkspa
 import { BACKTRACKS, ROUNDING_FLOOR } from './lineSearch';
 import { applyStepWithinLimits } from './limitWrap';
 import { negativeCurvature } from './newtonStretch';
-import { stepRadius, type IkProblem, type SolverName, type SolverOptions, type StepTrace } from '../types';
+import { STEP_RADIUS, type IkProblem, type SolverName, type SolverOptions, type StepTrace } from '../types';
 
 /** Scratch for leaveSaddle, kept by the CCD and FABRIK workspaces: a Jacobian workspace and the skeleton it was built for. */
 export interface SaddleScratch { ws: JacobianWorkspace | null; skeleton: Skeleton | null }
@@ -169,13 +169,15 @@ function saddleDirection(problem: IkProblem, ws: JacobianWorkspace, options: Sol
   // goal, H's eigenvector of its most negative eigenvalue (./newtonStretch.ts negativeCurvature)
   const dir = ws.escape;
   let found = false;
-  let turn = stepRadius(options);
+  // the first turn, ±maxStep (../types.ts stepRadius), straight into saddleTurn[0] (not a local: see saddleTurn)
+  saddleTurn[0] = options.maxStep;
+  if (!(saddleTurn[0] < Infinity)) saddleTurn[0] = STEP_RADIUS;
   if (best >= 0 && bestCurvature < -1e-9 * ws.reach * ws.reach) {
     dir.fill(0);
     dir[best] = 1;
     found = true;
     // turn toward the side with room first (a variable on its upper limit turns down)
-    if (!ws.activeWraps[best] && sk.q[best] + 0.5 * turn > sk.upper[best]) turn = -turn;
+    if (!ws.activeWraps[best] && sk.q[best] + 0.5 * saddleTurn[0] > sk.upper[best]) saddleTurn[0] = -saddleTurn[0];
   } else if (ws.newton !== null && negativeCurvature(problem, ws, dir)) {
     found = true;
     // downhill first, if the gradient Jᵀe tells (dir·Jᵀe < 0: turn the other way)
@@ -185,13 +187,16 @@ function saddleDirection(problem: IkProblem, ws: JacobianWorkspace, options: Sol
       for (let r = 0; r < ws.m; r++) g += J[r * n + v] * ws.e[r];
       slope += g * dir[v];
     }
-    if (slope < 0) turn = -turn;
+    if (slope < 0) saddleTurn[0] = -saddleTurn[0];
   }
-  saddleTurn[0] = turn;
   return found;
 }
 
-/** turnOutOfSaddle's first turn (radians) and the merit to beat (a typed array: V8 boxes doubles passed between functions). */
+/**
+ * turnOutOfSaddle's first turn (radians) and the merit to beat. A typed array: V8 boxes doubles
+ * passed between functions, and a local taking the turn from the options and then its negation
+ * would be boxed too (../jacobianCommon.ts, "Allocation").
+ */
 const saddleTurn = new Float64Array(2);
 
 /**

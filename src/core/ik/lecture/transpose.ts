@@ -26,16 +26,18 @@ export interface StepLength { alphaMode: 'optimal' | 'fixed'; alpha: number }
  */
 export function transposeDeltaInto(out: { alpha?: number }, dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, jjte: Float64Array, length: StepLength): void {
   mulJt(dq, J, e, m, n); // Jᵀe
-  let a = length.alpha;
   if (length.alphaMode === 'optimal') {
     mulJ(jjte, J, dq, m, n); // JJᵀe = J(Jᵀe)
     let num = 0, den = 0, ee = 0, JJ = 0;
     for (let i = 0; i < m; i++) { num += e[i] * jjte[i]; den += jjte[i] * jjte[i]; ee += e[i] * e[i]; } // ⟨e, JJᵀe⟩, ⟨JJᵀe, JJᵀe⟩, |e|²
     for (let k = 0; k < m * n; k++) JJ += J[k] * J[k]; // ‖J‖² (Frobenius)
-    a = den > 0 && num > 1e-24 * Math.max(JJ, 1) * ee ? num / den : 0; // (⟨e, JJᵀe⟩ = |Jᵀe|²)
-  }
+    out.alpha = den > 0 && num > 1e-24 * Math.max(JJ, 1) * ee ? num / den : 0; // (⟨e, JJᵀe⟩ = |Jᵀe|²)
+  } else out.alpha = length.alpha;
+  // α read back from `out`, not kept in a local set in both branches: a local merging the options'
+  // α, which may be stored boxed, with the computed one is boxed too, 16 bytes a step
+  // (../jacobianCommon.ts, "Allocation")
+  const a = out.alpha as number;
   for (let v = 0; v < n; v++) dq[v] *= a;
-  out.alpha = a;
 }
 
 /** transposeDeltaInto for display (the lessons): returns α; `alpha` given means a fixed α. */
