@@ -33,10 +33,10 @@
  * - a local variable that takes its value from two places (a sum or a running maximum carried around
  *   a loop, or a value set in both branches of an `if`) in a function that runs only a few times a
  *   step: V8's middle tier (Maglev) compiles such a function after a few hundred steps, the
- *   optimising tier only after a few thousand, and Chromium's Maglev (since 2026, "phi untagging"
- *   off) boxes such a variable at every assignment. So merit and the manipulability gather their
- *   sums in the fields they end in (the functions with loops over the joints reach the optimising
- *   tier soon and may use locals);
+ *   optimising tier only after a few thousand, and Maglev without "phi untagging" (off by default in
+ *   the Chromium 150 these tests run) boxes such a variable at every assignment. So merit and the
+ *   manipulability gather their sums in the fields they end in (the functions with loops over the
+ *   joints reach the optimising tier soon and may use locals);
  * - a local that merges a computed number with one read from the options: the options object's
  *   number fields may be stored boxed (V8 gives a field the representation that fits every object of
  *   its hidden class, ./registry.ts's OPTIONS share theirs), and the merge is then boxed too
