@@ -22,7 +22,7 @@
  *   --peers a,b        three-ccd, cci-default, cci-tuned, fik (default: all; "none" for none)
  *   --variants a,b     lecture, enhanced (default: both)
  *   --mixed N          how many generated mixed chains (default 8; --quick: 2)
- *   --only a,b         sections: position, pose, scale, alloc, mixed, pages (default: all; --quick: all but pages)
+ *   --only a,b         sections: position, pose, scale, alloc, mixed, warmup, pages (default: all; --quick: all but pages)
  *   --sizes a,b        snake sizes of the scaling run (default 10,30,100,300,1000)
  *   --no-build         page weight of the dist/ already there (default: npm run build first)
  *   --out DIR          where to write the JSON (default bench/results, or bench/results/quick with --quick)
@@ -35,16 +35,17 @@ import { existsSync, mkdirSync, readdirSync, readFileSync, statSync, writeFileSy
 import { availableParallelism, cpus, loadavg, totalmem } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { BENCH_DIR, POSE_CHAINS, POSITION_CHAINS, ROOT_DIR, SNAKE_SIZES, TARGET_DIR } from './lib/chains';
-import { PEERS, VARIANTS, type AllocConfig, type AllocResult, type Budget, type PoseResult, type PositionResult, type ScaleResult, type Variant, type WorkerConfig, type WorkerResult } from './lib/config';
+import { PEERS, VARIANTS, type AllocConfig, type AllocResult, type Budget, type PoseResult, type PositionResult, type ScaleResult, type Variant, type WarmupResult, type WorkerConfig, type WorkerResult } from './lib/config';
+import { summarizeWarmup, type WarmupSummary } from './lib/warmup';
 import { MIXED_CHAINS, mixedChainName } from './lib/mixedChains';
 import { loadBaseline } from './lib/baseline';
 import { measurePages, type PageWeight } from './lib/pages';
-import { LEGEND, allocTable, enhancedVsPeerTable, goalsTable, lectureVsPeerTable, markdownTable, mixedTable, overviewTable, pagesTable, poseTable, positionTables, scaleTable, textTable, type Table } from './lib/report';
+import { LEGEND, allocTable, enhancedVsPeerTable, goalsTable, lectureVsPeerTable, markdownTable, mixedTable, overviewTable, pagesTable, poseTable, positionTables, scaleTable, textTable, warmupTable, type Table } from './lib/report';
 import { evaluateGoals, isMixed, nameLegacyVariants, summarizePose, summarizePosition, summarizeScale, type Goal, type PoseSummary, type PositionSummary, type ScaleSummary } from './lib/summary';
 import { KNOWN_CAUSES } from './lib/causes';
 
-type Section = 'position' | 'pose' | 'scale' | 'alloc' | 'mixed' | 'pages';
-const SECTIONS: Section[] = ['position', 'pose', 'scale', 'alloc', 'mixed', 'pages'];
+type Section = 'position' | 'pose' | 'scale' | 'alloc' | 'mixed' | 'warmup' | 'pages';
+const SECTIONS: Section[] = ['position', 'pose', 'scale', 'alloc', 'mixed', 'warmup', 'pages'];
 
 /** Our iterative solvers on position chains, each in both variants ('analytic', which has one behaviour, only where it applies: two links). */
 const OUR_POSITION_SOLVERS = ['ccd', 'jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls', 'fabrik'];
@@ -53,6 +54,11 @@ const POSE_SOLVERS = ['dls', 'sdls', 'pseudo-inverse'];
 const POSE_RESTARTS: Record<Variant, number[]> = { enhanced: [0, 20, 100], lecture: [0, 20] };
 const SCALE_SOLVERS = ['ccd', 'dls', 'sdls', 'fabrik'];
 const ALLOC_SOLVERS = ['analytic', 'ccd', 'jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls', 'fabrik'];
+/** Warm-up (issue 17): every iterative solver in both variants on these chains, cold and after the core's warmUp. */
+const WARMUP_CHAINS = ['planar3', 'spatial7'];
+const WARMUP_SOLVERS = ['ccd', 'jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls', 'fabrik'];
+/** solves a warm-up run: 300 blocks of 10, the second half the steady state */
+const WARMUP_SOLVES = 3000;
 /** The mixed chains' goal compares CCD with the Jacobian methods' DLS. */
 const MIXED_SOLVERS = ['ccd', 'dls'];
 
@@ -87,7 +93,7 @@ const CAPS: Record<string, { reachable?: number; unreachable?: number; timeUnrea
 };
 
 interface Args {
-  quick: boolean; targets?: number; chains: string[]; solvers?: string[]; peers: string[]; variants: Variant[];
+  quick: boolean; targets?: number; chains: string[]; chainsGiven: boolean; solvers?: string[]; peers: string[]; variants: Variant[];
   sections: Set<Section>; sizes: number[]; mixed: number; build: boolean; out: string; list: boolean;
 }
 
@@ -112,6 +118,7 @@ function parseArgs(argv: string[]): Args {
     quick,
     targets: targetsArg !== undefined ? Number(targetsArg) : quick ? 3 : undefined,
     chains: list('--chains') ?? [...POSITION_CHAINS],
+    chainsGiven: list('--chains') !== undefined,
     solvers: list('--solvers'),
     peers,
     variants,
@@ -165,13 +172,19 @@ function buildConfigs(args: Args, ours: string[]): WorkerConfig[] {
       configs.push({ kind: 'position', chain: mixedChainName(seed), solver, variant, reachable: args.targets, unreachable: 0, budget: args.quick ? { ...QUICK_BUDGET } : { ...MIXED_BUDGET } });
     }
   }
+  if (args.sections.has('warmup')) {
+    const chains = WARMUP_CHAINS.filter((c) => !args.chainsGiven || args.chains.includes(c));
+    for (const chain of chains) for (const solver of pick(WARMUP_SOLVERS)) for (const variant of args.variants) for (const warmed of [false, true]) {
+      configs.push({ kind: 'warmup', chain, solver, variant, warmed, solves: args.quick ? 400 : WARMUP_SOLVES });
+    }
+  }
   return configs;
 }
 
 const describe = (c: WorkerConfig) => {
   const v = 'variant' in c && c.variant ? ` ${c.variant}` : '';
   return c.kind === 'position' ? `position ${c.chain} ${c.solver}${v}` : c.kind === 'pose' ? `pose ${c.chain} ${c.solver}${v} restarts=${c.restarts}`
-    : c.kind === 'scale' ? `scale snake${c.n} ${c.solver}${v}` : `alloc ${c.solver}${v}`;
+    : c.kind === 'scale' ? `scale snake${c.n} ${c.solver}${v}` : c.kind === 'warmup' ? `warmup ${c.chain} ${c.solver}${v}${c.warmed ? ' warmed' : ' cold'}` : `alloc ${c.solver}${v}`;
 };
 
 function runWorker(cfg: WorkerConfig): Promise<WorkerResult> {
@@ -311,7 +324,7 @@ async function main(): Promise<void> {
     quick: args.quick,
     machine: { ...info, coreSourcesChanged: changed !== null, loadAverageStart: loadStart, loadAverageEnd: loadavg() },
     args: { ...args, sections: [...args.sections] },
-    summary: { position: [], pose: [], scale: [], alloc: [], pages, goals: [] },
+    summary: { position: [], pose: [], scale: [], alloc: [], warmup: [], pages, goals: [] },
     iterationMeaning: {},
     failures,
     problems,
@@ -332,7 +345,7 @@ interface SavedRun {
   quick: boolean;
   machine: ReturnType<typeof machine> & { coreSources: string; coreSourcesChanged: boolean; loadAverageStart: number; loadAverageEnd: number[] };
   args: Omit<Args, 'sections'> & { sections: Section[] };
-  summary: { position: PositionSummary[]; pose: PoseSummary[]; scale: ScaleSummary[]; alloc: AllocResult[]; pages: PageWeight[] | null; goals: Goal[] };
+  summary: { position: PositionSummary[]; pose: PoseSummary[]; scale: ScaleSummary[]; alloc: AllocResult[]; warmup?: WarmupSummary[]; pages: PageWeight[] | null; goals: Goal[] };
   iterationMeaning: Record<string, string>;
   failures: { config: WorkerConfig; error: string }[];
   problems: string[];
@@ -348,8 +361,9 @@ function report(run: SavedRun, out: string): void {
   const pose = summarizePose(results.filter((r): r is PoseResult => r.kind === 'pose'));
   const scale = summarizeScale(results.filter((r): r is ScaleResult => r.kind === 'scale'));
   const alloc = results.filter((r): r is AllocResult => r.kind === 'alloc');
+  const warmup = results.filter((r): r is WarmupResult => r.kind === 'warmup').map(summarizeWarmup);
   const pages = run.summary.pages;
-  const goals = evaluateGoals(position, scale, alloc, pages, pose, loadBaseline());
+  const goals = evaluateGoals(position, scale, alloc, pages, pose, loadBaseline(), warmup);
   const info = run.machine;
   const shared = position.filter((s) => !isMixed(s));
 
@@ -361,6 +375,7 @@ function report(run: SavedRun, out: string): void {
     ...(scale.length ? [scaleTable(scale)] : []),
     ...(alloc.length ? [allocTable(alloc)] : []),
     ...[mixedTable(position)].filter((t): t is Table => t !== null),
+    ...(warmup.length ? [warmupTable(warmup)] : []),
     ...(pages ? [pagesTable(pages)] : []),
     ...(goals.length ? [goalsTable(goals, KNOWN_CAUSES)] : []),
   ];
@@ -384,7 +399,7 @@ function report(run: SavedRun, out: string): void {
   console.log(text);
 
   mkdirSync(out, { recursive: true });
-  const json: SavedRun = { ...run, summary: { position, pose, scale, alloc, pages, goals }, iterationMeaning: Object.fromEntries(meaning) };
+  const json: SavedRun = { ...run, summary: { position, pose, scale, alloc, warmup, pages, goals }, iterationMeaning: Object.fromEntries(meaning) };
   writeFileSync(join(out, 'latest.json'), JSON.stringify(json));
   writeFileSync(join(out, 'latest.md'), [...header.map((h) => `${h}  `), '', ...LEGEND.map((l) => `- ${l}`), '', ...tables.map((t) => markdownTable(t) + '\n'),
     '**What one iteration is**', '', ...iterationMeaning.map((l) => `- ${l}`), '', '**Peers as run**', '', ...peerSettings.map((l) => `- ${l}`),

@@ -14,7 +14,7 @@
 import { loadavg } from 'node:os';
 import { performance, PerformanceObserver } from 'node:perf_hooks';
 import { closestReachableDistance, firstCases, loadChain, loadTargets } from './lib/chains';
-import type { AllocConfig, AllocResult, AllocRun, Budget, PoseConfig, PoseResult, PositionConfig, PositionResult, ScaleConfig, ScaleResult, Variant, WorkerConfig, WorkerResult } from './lib/config';
+import type { AllocConfig, AllocResult, AllocRun, Budget, PoseConfig, PoseResult, PositionConfig, PositionResult, ScaleConfig, ScaleResult, Variant, WarmupConfig, WarmupResult, WorkerConfig, WorkerResult } from './lib/config';
 import { medianOverPasses } from './lib/stats';
 import type { PositionAdapter } from './adapters/types';
 import type { ChainDescription } from '../src/core/chain/types';
@@ -219,6 +219,48 @@ async function runScale(cfg: ScaleConfig): Promise<ScaleResult> {
   };
 }
 
+/**
+ * Warm-up: in this fresh process (nothing optimised yet), `solves` solves of the chain's reachable
+ * targets in order, cycling, each from the straight start through solve() with one workspace (as the
+ * position run does), timed in blocks of WARMUP_BLOCK consecutive solves (CPU time of this process,
+ * which other processes on the shared machine barely change; a single solve is too short for its
+ * 1 µs resolution). With `warmed`, the core's warmUp runs to its end first, in slices of 10 ms as the
+ * page's idle callbacks would run it.
+ */
+async function runWarmup(cfg: WarmupConfig): Promise<WarmupResult> {
+  let warmUpMs = 0, warmUpSolves = 0;
+  if (cfg.warmed) {
+    const { warmUp, warmUpProgress } = await import('../src/core/ik/warmup');
+    const t0 = performance.now();
+    while (!warmUp(10)) { /* slices of 10 ms */ }
+    warmUpMs = performance.now() - t0;
+    warmUpSolves = warmUpProgress().solves;
+  }
+  const { Skeleton } = await import('../src/core/chain/skeleton');
+  const ik = await import('../src/core/ik/index');
+  const sk = new Skeleton(loadChain(cfg.chain));
+  const cases = loadTargets(cfg.chain).reachable;
+  const solver = ik.SOLVERS[cfg.solver as keyof typeof ik.SOLVERS];
+  const opts = ik.withDefaults({ variant: cfg.variant });
+  const problems = cases.map((c) => ik.makeProblem(sk, [{ position: c.position }]));
+  const hooks = { workspace: solver.createWorkspace(problems[0], opts) };
+  const zeros = new Float64Array(sk.dof);
+  const blockUs: number[] = [], blockWallUs: number[] = [];
+  for (let i = 0; i < cfg.solves; i += WARMUP_BLOCK) {
+    const w0 = performance.now(), c0 = cpuNow();
+    for (let k = i; k < i + WARMUP_BLOCK; k++) {
+      sk.q.set(zeros);
+      ik.solve(problems[k % problems.length], solver, opts, hooks);
+    }
+    blockUs.push(cpuNow() - c0);
+    blockWallUs.push((performance.now() - w0) * 1000);
+  }
+  return { kind: 'warmup', chain: cfg.chain, solver: cfg.solver, variant: cfg.variant, warmed: cfg.warmed, warmUpMs, warmUpSolves, targets: problems.length, block: WARMUP_BLOCK, blockUs, blockWallUs };
+}
+
+/** Solves a warm-up block (its targets: WARMUP_BLOCK consecutive ones of the list). */
+const WARMUP_BLOCK = 10;
+
 async function runAlloc(cfg: AllocConfig): Promise<AllocResult> {
   const { Skeleton } = await import('../src/core/chain/skeleton');
   const ik = await import('../src/core/ik/index');
@@ -342,6 +384,7 @@ async function main(): Promise<void> {
     case 'pose': result = await runPose(cfg); break;
     case 'scale': result = await runScale(cfg); break;
     case 'alloc': result = await runAlloc(cfg); break;
+    case 'warmup': result = await runWarmup(cfg); break;
     default: throw new Error(`unknown config kind ${JSON.stringify((cfg as { kind: unknown }).kind)}`);
   }
   result.load = { start: load0, end: loadavg()[0], seconds: (performance.now() - t0) / 1000 };

@@ -76,7 +76,22 @@ export interface AllocConfig {
   runs: { chain: string; iterations: number; pose: boolean }[];
 }
 
-export type WorkerConfig = PositionConfig | PoseConfig | ScaleConfig | AllocConfig;
+/**
+ * Warm-up (issue 17): how many solves a fresh process takes until our solver runs within
+ * WARMUP_FACTOR of its steady speed. Solves of the chain's reachable targets in order (cycling),
+ * each from the straight start, each timed on its own; `warmed`: after the core's warmUp
+ * (src/core/ik/warmup.ts) has run to the end, as the page runs it in idle time after its first frame.
+ */
+export interface WarmupConfig {
+  kind: 'warmup';
+  chain: string;
+  solver: string;
+  variant: Variant;
+  solves: number;
+  warmed: boolean;
+}
+
+export type WorkerConfig = PositionConfig | PoseConfig | ScaleConfig | AllocConfig | WarmupConfig;
 
 /** Per-target records of a position run (times in µs, medians over the timing passes). */
 export interface PositionResult {
@@ -165,4 +180,23 @@ export interface AllocResult { kind: 'alloc'; solver: string; variant: Variant |
 /** The 1-minute load average when the worker started and ended (the machine is shared: say how busy it was). */
 export interface LoadInfo { start: number; end: number; seconds: number }
 
-export type WorkerResult = (PositionResult | PoseResult | ScaleResult | AllocResult) & { load?: LoadInfo };
+export interface WarmupResult {
+  kind: 'warmup';
+  chain: string;
+  solver: string;
+  variant: Variant;
+  warmed: boolean;
+  /** wall time the core's warmUp took before the first solve (ms; 0 when not warmed) */
+  warmUpMs: number;
+  /** how many solves warmUp ran */
+  warmUpSolves: number;
+  /** the targets cycled through (solve i solves target i mod targets) */
+  targets: number;
+  /** solves a block: block b is solves b·block … b·block + block − 1 */
+  block: number;
+  /** CPU µs of each block of solves, in order, and wall µs */
+  blockUs: number[];
+  blockWallUs: number[];
+}
+
+export type WorkerResult = (PositionResult | PoseResult | ScaleResult | AllocResult | WarmupResult) & { load?: LoadInfo };

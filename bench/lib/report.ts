@@ -5,6 +5,7 @@
 import type { AllocResult, PeerName, Variant } from './config';
 import type { PageWeight } from './pages';
 import type { Goal, PoseSummary, PositionSummary, ScaleSummary } from './summary';
+import { WARMUP_FACTOR, WARMUP_GOAL_SOLVES, type WarmupSummary } from './warmup';
 import { LECTURE_CCD_LIMITS, STRETCH_TOLERANCE, fmtBytes, mixedSuccess } from './summary';
 
 export type Table = { title: string; head: string[]; rows: string[][]; notes?: string[] };
@@ -181,6 +182,27 @@ export function scaleTable(summaries: ScaleSummary[]): Table {
     notes: [
       'exponent: least-squares fit of log(time per iteration) against log(n) over all sizes (goal ≤ 1.1); exp. largest: the slope between the two largest sizes.',
       `snake1000 10 it.: 10 iterations from the straight start (goal ≤ 2 ms); the reset before them (one forward kinematics of 1000 joints) is not included: ${summaries.map((s) => num(s.snake1000ResetMs)).find((x) => x !== '–') ?? '–'} ms.`,
+    ],
+  };
+}
+
+/** Issue 17: solves until within WARMUP_FACTOR of the steady speed, in a fresh process and after the core's warmUp. */
+export function warmupTable(summaries: WarmupSummary[]): Table {
+  const keys = [...new Set(summaries.map((s) => `${s.chain}|${s.solver}|${s.variant}`))];
+  const count = (x: WarmupSummary | undefined) => (x === undefined ? '' : Number.isNaN(x.solvesToSteady) ? `> ${x.solves / 2}` : String(x.solvesToSteady));
+  return {
+    title: `Warm-up: solves until within ${WARMUP_FACTOR}× of the steady speed (planar3, spatial7; a fresh process each)`,
+    head: ['chain', 'solver', 'cold: solves', 'cold: first 10 ×', 'cold: first 200 ×', 'warmed: solves', 'warmed: first 10 ×', 'warmed: first 200 ×', 'steady µs/solve', 'warmUp ms (solves)'],
+    rows: keys.map((k) => {
+      const [chain, solver, variant] = k.split('|');
+      const mine = summaries.filter((s) => s.chain === chain && s.solver === solver && s.variant === variant);
+      const cold = mine.find((s) => !s.warmed), warm = mine.find((s) => s.warmed);
+      return [chain, `${solver} ${variant}`, count(cold), num(cold?.firstRatio ?? NaN), num(cold?.first200Ratio ?? NaN), count(warm), num(warm?.firstRatio ?? NaN), num(warm?.first200Ratio ?? NaN),
+        num((cold ?? warm)?.steadyUs ?? NaN), warm ? `${warm.warmUpMs.toFixed(0)} (${warm.warmUpSolves})` : ''];
+    }),
+    notes: [
+      `each row: the chain's reachable targets solved in order (cycling), from the straight start, in a fresh process, timed in blocks of 10 solves (wall time: the solving thread's, which the page's user waits for; the process's CPU time also counts the compiler's background threads); each block against the same block of targets in the second half of the run (steady); the count is the first solve after which a running median over 10 blocks (100 solves) stays within ${WARMUP_FACTOR}× (goal: ≤ ${WARMUP_GOAL_SOLVES}); "> n": not within the first half. first 10 ×, first 200 ×: the first block's ratio to steady, and the median over the first 200 solves.`,
+      'warmed: after the core\'s warmUp (src/core/ik/warmup.ts) ran to its end in slices of 10 ms, as the page runs it in idle time after its first frame; its time and solves in the last column.',
     ],
   };
 }

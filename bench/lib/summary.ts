@@ -9,6 +9,7 @@ import { fitExponent, median, p95 } from './stats';
 import type { PageWeight } from './pages';
 import type { Baseline } from './baseline';
 import { isMixedChain } from './mixedChains';
+import { WARMUP_FACTOR, WARMUP_GOAL_SOLVES, type WarmupSummary } from './warmup';
 
 /** A configuration's solver with its variant, as in tables and ids: "ccd:lecture", "ccd:enhanced"; the analytic solver and the peers by name. */
 export const solverId = (solver: string, variant: Variant | null | undefined): string => (variant ? `${solver}:${variant}` : solver);
@@ -209,6 +210,10 @@ export interface Goal {
   variant: Variant | 'both' | null;
 }
 
+/** Issue 17's chains for lecture FABRIK against FIK (hinges both sides) and for hinge FABRIK against FIK's ball joints. */
+const LECTURE_FABRIK_CHAINS: readonly string[] = ['planar3', 'planar10'];
+const HINGE_FABRIK_CHAINS: readonly string[] = ['spatial7', 'snake100'];
+
 /** The chains issue 3 names for its success rates. */
 const ISSUE3_CHAINS: readonly string[] = ['planar3', 'planar10', 'spatial7', 'snake100'];
 
@@ -233,7 +238,7 @@ const NAMES: Record<string, string> = { ccd: 'CCD', dls: 'DLS', sdls: 'SDLS', fa
 const nameOf = (solver: string, variant: Variant | null) => `${NAMES[solver] ?? solver}${variant ? ` ${variant}` : ''}`;
 
 /** The issue's goals, per chain, solver and variant, from this run's numbers (and, for "keeps", the baseline's). */
-export function evaluateGoals(allPos: PositionSummary[], scale: ScaleSummary[], alloc: AllocResult[], pages: PageWeight[] | null, pose: PoseSummary[] = [], baseline: Baseline | null = null): Goal[] {
+export function evaluateGoals(allPos: PositionSummary[], scale: ScaleSummary[], alloc: AllocResult[], pages: PageWeight[] | null, pose: PoseSummary[] = [], baseline: Baseline | null = null, warmup: WarmupSummary[] = []): Goal[] {
   const goals: Goal[] = [];
   const pos = allPos.filter((s) => !isMixed(s));
   const ours = (solver: string, variant: Variant | null = 'enhanced') => pos.filter((s) => s.solver === solver && s.variant === variant);
@@ -319,6 +324,41 @@ export function evaluateGoals(allPos: PositionSummary[], scale: ScaleSummary[], 
       measured: `${fmtRatio(r.ratio)} of its time; success ${pct(r.oursSuccessRate)} vs ${pct(r.peerSuccessRate)}`,
       met: r.ratio <= 1,
       variant: 'enhanced',
+    });
+  }
+  // issue 17: lecture FABRIK against FIK (hinges on both sides on the planar chains), hinge FABRIK against FIK's ball joints
+  for (const s of ours('fabrik', 'lecture')) {
+    const r = s.ratios.fik;
+    if (!r || !LECTURE_FABRIK_CHAINS.includes(s.chain)) continue;
+    goals.push({
+      id: `lecture-fabrik-vs-fik/${s.chain}`,
+      goal: `FABRIK lecture ≤ 1× FIK's time per solve at no lower success (${s.chain}, hinges on both sides)`,
+      measured: `${fmtRatio(r.ratio)} of its time; success ${pct(r.oursSuccessRate)} vs ${pct(r.peerSuccessRate)} (${r.targets} targets)`,
+      met: r.ratio <= 1 && r.oursSuccessRate >= r.peerSuccessRate,
+      variant: 'lecture',
+    });
+  }
+  for (const s of ours('fabrik')) {
+    const r = s.ratios.fik;
+    if (!r || !HINGE_FABRIK_CHAINS.includes(s.chain)) continue;
+    goals.push({
+      id: `hinge-fabrik-vs-fik/${s.chain}`,
+      goal: `FABRIK enhanced (hinges) ≤ 2× FIK's time per solve (ball joints) at ≥ 99 % success (${s.chain})`,
+      measured: `${fmtRatio(r.ratio)} of its time; success ${pct(r.oursSuccessRate)} vs ${pct(r.peerSuccessRate)} (${r.targets} targets)`,
+      met: r.ratio <= 2 && r.oursSuccessRate >= 0.99,
+      variant: 'enhanced',
+    });
+  }
+  // issue 17: within 1.5× of the steady speed after at most 200 solves, after the warm-up the page runs in idle time
+  for (const w of warmup.filter((x) => x.warmed)) {
+    const cold = warmup.find((x) => !x.warmed && x.chain === w.chain && x.solver === w.solver && x.variant === w.variant);
+    const n = (x: WarmupSummary) => (Number.isNaN(x.solvesToSteady) ? `more than ${x.solves / 2}` : `${x.solvesToSteady}`);
+    goals.push({
+      id: `warmup/${w.chain}/${solverId(w.solver, w.variant as Variant)}`,
+      goal: `${nameOf(w.solver, w.variant as Variant)}: within ${WARMUP_FACTOR}× of the steady speed after ≤ ${WARMUP_GOAL_SOLVES} solves, after warmUp in idle time (${w.chain})`,
+      measured: `${n(w)} solves after warmUp (${w.warmUpMs.toFixed(0)} ms, ${w.warmUpSolves} solves); ${cold ? `${n(cold)} in a cold process` : 'cold not measured'}`,
+      met: w.solvesToSteady <= WARMUP_GOAL_SOLVES,
+      variant: w.variant as Variant,
     });
   }
   for (const solver of ['ccd', 'dls', 'fabrik']) {
