@@ -357,16 +357,24 @@ test.describe('playground', () => {
     expect(far, 'the target is far enough for 1800 frames of 0.2 mm').toBeGreaterThan(0.5);
     await page.evaluate(() => window.playground.loop(false)); // only advanceFrames runs frames now
     const run = (n: number, draw: boolean) => page.evaluate(([k, d]) => window.playground.advanceFrames(k as number, { draw: d as boolean }), [n, draw] as const);
-    // warm up: code that runs once a frame is compiled by the optimising tier only after a few
+    // warm up: code that runs once a frame is compiled by an optimising tier only after a few
     // hundred frames, and until then every floating-point temporary is a heap number
     expect(await run(1500, false)).toBe(1500);
+    // the page writes its state into the address bar 0.8 s after a change while live IK runs
+    // (app/main.ts scheduleUrl): snake1000's link holds 1000 joint values, and building it allocates
+    // ≈ 150 kB, ≈ 500 B a frame when that lands inside the sampling (2 runs in 20 on a loaded
+    // machine). Let it happen before.
+    await page.waitForTimeout(1000);
     const n = 300;
     const { done, bytes } = await sampledBytes(page, () => run(n, false));
     expect(done, 'every frame solved and updated the scene').toBe(n);
     // sampled bytes allocated per frame (solving, copying into the scene, the overlays); one boxed
     // number is 16 B and snake1000 has 1000 joints, so any per-joint allocation would be ≥ 16 kB a
-    // frame. Measured ≈ 70 B: mostly the clock (each performance.now() call returns a new heap number:
-    // the frame's start and end and the live-IK budget check) and a few numbers of the error arrow.
+    // frame. Measured ≈ 70 B on an older Chromium, 195–225 B on Chromium 150, whose middle tier
+    // (Maglev, where the once-a-frame code still runs) boxes every number a loop carries or two
+    // branches set ("phi untagging" is off there): all in the scene and overlay updates and the frame
+    // loop (the clock: each performance.now() returns a new heap number); the solver's own step
+    // allocates nothing (its once-a-step sums live in fields, src/core/ik/jacobianCommon.ts).
     expect(bytes / n, 'bytes allocated per frame').toBeLessThan(256);
     expect((await state(page)).status).toBe('iterating');
     await page.evaluate(() => window.playground.loop(true));
