@@ -39,8 +39,8 @@ import { PEERS, VARIANTS, type AllocConfig, type AllocResult, type Budget, type 
 import { summarizeWarmup, type WarmupSummary } from './lib/warmup';
 import { MIXED_CHAINS, mixedChainName } from './lib/mixedChains';
 import { loadBaseline } from './lib/baseline';
-import { measurePages, type PageWeight } from './lib/pages';
-import { LEGEND, allocTable, enhancedVsPeerTable, goalsTable, lectureVsPeerTable, markdownTable, mixedTable, overviewTable, pagesTable, poseTable, positionTables, scaleTable, textTable, warmupTable, type Table } from './lib/report';
+import { measureChunks, measurePages, type ChunkWeight, type PageWeight } from './lib/pages';
+import { LEGEND, allocTable, enhancedVsPeerTable, goalsTable, lectureVsPeerTable, markdownTable, mixedTable, overviewTable, pagesTable, poseTable, positionTables, scaleTable, textTable, warmupTable, chunksTable, type Table } from './lib/report';
 import { evaluateGoals, isMixed, nameLegacyVariants, summarizePose, summarizePosition, summarizeScale, type Goal, type PoseSummary, type PositionSummary, type ScaleSummary } from './lib/summary';
 import { KNOWN_CAUSES } from './lib/causes';
 
@@ -290,6 +290,7 @@ async function main(): Promise<void> {
   }
 
   let pages: PageWeight[] | null = null;
+  let chunks: ChunkWeight[] | null = null;
   let pagesError: string | null = null;
   if (args.sections.has('pages')) {
     try {
@@ -300,6 +301,7 @@ async function main(): Promise<void> {
         process.stderr.write(`${((Date.now() - tb) / 1000).toFixed(1)} s\n`);
       }
       pages = measurePages(join(ROOT_DIR, 'dist'));
+      chunks = measureChunks(join(ROOT_DIR, 'dist'), pages);
     } catch (e) {
       const x = e as { stdout?: string; stderr?: string; message?: string };
       pagesError = `${x.message ?? String(e)}\n${(x.stderr ?? '') + (x.stdout ?? '')}`.trim().split('\n').slice(-8).join('\n');
@@ -324,7 +326,7 @@ async function main(): Promise<void> {
     quick: args.quick,
     machine: { ...info, coreSourcesChanged: changed !== null, loadAverageStart: loadStart, loadAverageEnd: loadavg() },
     args: { ...args, sections: [...args.sections] },
-    summary: { position: [], pose: [], scale: [], alloc: [], warmup: [], pages, goals: [] },
+    summary: { position: [], pose: [], scale: [], alloc: [], warmup: [], pages, chunks, goals: [] },
     iterationMeaning: {},
     failures,
     problems,
@@ -345,7 +347,7 @@ interface SavedRun {
   quick: boolean;
   machine: ReturnType<typeof machine> & { coreSources: string; coreSourcesChanged: boolean; loadAverageStart: number; loadAverageEnd: number[] };
   args: Omit<Args, 'sections'> & { sections: Section[] };
-  summary: { position: PositionSummary[]; pose: PoseSummary[]; scale: ScaleSummary[]; alloc: AllocResult[]; warmup?: WarmupSummary[]; pages: PageWeight[] | null; goals: Goal[] };
+  summary: { position: PositionSummary[]; pose: PoseSummary[]; scale: ScaleSummary[]; alloc: AllocResult[]; warmup?: WarmupSummary[]; pages: PageWeight[] | null; chunks?: ChunkWeight[] | null; goals: Goal[] };
   iterationMeaning: Record<string, string>;
   failures: { config: WorkerConfig; error: string }[];
   problems: string[];
@@ -362,7 +364,7 @@ function report(run: SavedRun, out: string): void {
   const scale = summarizeScale(results.filter((r): r is ScaleResult => r.kind === 'scale'));
   const alloc = results.filter((r): r is AllocResult => r.kind === 'alloc');
   const warmup = results.filter((r): r is WarmupResult => r.kind === 'warmup').map(summarizeWarmup);
-  const pages = run.summary.pages;
+  const pages = run.summary.pages, chunks = run.summary.chunks ?? null;
   const goals = evaluateGoals(position, scale, alloc, pages, pose, loadBaseline(), warmup);
   const info = run.machine;
   const shared = position.filter((s) => !isMixed(s));
@@ -377,6 +379,7 @@ function report(run: SavedRun, out: string): void {
     ...[mixedTable(position)].filter((t): t is Table => t !== null),
     ...(warmup.length ? [warmupTable(warmup)] : []),
     ...(pages ? [pagesTable(pages)] : []),
+    ...(chunks ? [chunksTable(chunks)] : []),
     ...(goals.length ? [goalsTable(goals, KNOWN_CAUSES)] : []),
   ];
   const meaning = new Map(position.map((s) => [s.id, s.iteration]));
@@ -399,7 +402,7 @@ function report(run: SavedRun, out: string): void {
   console.log(text);
 
   mkdirSync(out, { recursive: true });
-  const json: SavedRun = { ...run, summary: { position, pose, scale, alloc, warmup, pages, goals }, iterationMeaning: Object.fromEntries(meaning) };
+  const json: SavedRun = { ...run, summary: { position, pose, scale, alloc, warmup, pages, chunks, goals }, iterationMeaning: Object.fromEntries(meaning) };
   writeFileSync(join(out, 'latest.json'), JSON.stringify(json));
   writeFileSync(join(out, 'latest.md'), [...header.map((h) => `${h}  `), '', ...LEGEND.map((l) => `- ${l}`), '', ...tables.map((t) => markdownTable(t) + '\n'),
     '**What one iteration is**', '', ...iterationMeaning.map((l) => `- ${l}`), '', '**Peers as run**', '', ...peerSettings.map((l) => `- ${l}`),

@@ -22,6 +22,8 @@ export interface PageWeight {
   fontsOnUseGzipBytes: number;
   /** URLs outside dist/ (other hosts), which would break the offline promise */
   external: string[];
+  /** gzip at its default level (6) of the same files: what a CDN usually serves */
+  gzipDefaultBytes?: number;
 }
 
 export const PAGE_LIMITS = { playground: 250 * 1024, lesson: 150 * 1024 } as const;
@@ -113,6 +115,7 @@ export function measurePages(dist: string): PageWeight[] {
       page,
       kind,
       gzipBytes: files.reduce((s, f) => s + f.gzipBytes, 0),
+      gzipDefaultBytes: files.reduce((s, f) => s + gzipSync(readFileSync(join(dist, f.path))).length, 0),
       rawBytes: files.reduce((s, f) => s + f.rawBytes, 0),
       limitBytes: PAGE_LIMITS[kind],
       files,
@@ -121,3 +124,36 @@ export function measurePages(dist: string): PageWeight[] {
     };
   });
 }
+
+/** One script or stylesheet of dist/ (issue 17: every chunk's size, and which pages load it up front). */
+export interface ChunkWeight {
+  path: string;
+  rawBytes: number;
+  /** gzip -9, and gzip's default level (6, what a CDN usually serves) */
+  gzipBytes: number;
+  gzipDefaultBytes: number;
+  /** pages that load it before their first frame (measurePages); none: loaded on demand (a lazy chunk) or unused */
+  upFrontOn: string[];
+}
+
+function assetFiles(dir: string): string[] {
+  const out: string[] = [];
+  for (const name of readdirSync(dir)) {
+    const p = join(dir, name);
+    if (statSync(p).isDirectory()) out.push(...assetFiles(p));
+    else if (/\.(m?js|css)$/.test(name)) out.push(p);
+  }
+  return out.sort();
+}
+
+/** Every .js and .css file of dist/, with its sizes and the pages that load it up front. */
+export function measureChunks(dist: string, pages: PageWeight[]): ChunkWeight[] {
+  return assetFiles(dist).map((p) => {
+    const path = relative(dist, p), buf = readFileSync(p);
+    return {
+      path, rawBytes: buf.length, gzipBytes: gz(buf), gzipDefaultBytes: gzipSync(buf).length,
+      upFrontOn: pages.filter((pg) => pg.files.some((f) => f.path === path)).map((pg) => pg.page),
+    };
+  });
+}
+

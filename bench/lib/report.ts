@@ -3,7 +3,7 @@
  * iterative solvers appear once per variant ("ccd lecture", "ccd enhanced").
  */
 import type { AllocResult, PeerName, Variant } from './config';
-import type { PageWeight } from './pages';
+import type { ChunkWeight, PageWeight } from './pages';
 import type { Goal, PoseSummary, PositionSummary, ScaleSummary } from './summary';
 import { WARMUP_FACTOR, WARMUP_GOAL_SOLVES, type WarmupSummary } from './warmup';
 import { LECTURE_CCD_LIMITS, STRETCH_TOLERANCE, fmtBytes, mixedSuccess } from './summary';
@@ -228,9 +228,22 @@ export function allocTable(results: AllocResult[]): Table {
 export function pagesTable(pages: PageWeight[]): Table {
   return {
     title: 'Page weight after npm run build: gzip -9 of what each page loads up front',
-    head: ['page', 'kind', 'gzip KB', 'limit KB', 'files', 'raw KB', 'fonts on use (KB gz)'],
-    rows: pages.map((p) => [p.page, p.kind, (p.gzipBytes / 1024).toFixed(1), String(p.limitBytes / 1024), String(p.files.length), (p.rawBytes / 1024).toFixed(1), (p.fontsOnUseGzipBytes / 1024).toFixed(1)]),
+    head: ['page', 'kind', 'gzip KB', 'gzip -6 KB', 'limit KB', 'files', 'raw KB', 'fonts on use (KB gz)'],
+    rows: pages.map((p) => [p.page, p.kind, (p.gzipBytes / 1024).toFixed(1), p.gzipDefaultBytes === undefined ? '' : (p.gzipDefaultBytes / 1024).toFixed(1), String(p.limitBytes / 1024), String(p.files.length), (p.rawBytes / 1024).toFixed(1), (p.fontsOnUseGzipBytes / 1024).toFixed(1)]),
     notes: pages.some((p) => p.external.length) ? [`external URLs: ${[...new Set(pages.flatMap((p) => p.external))].join(', ')}`] : [],
+  };
+}
+
+/** Issue 17: every chunk of dist/ (scripts and stylesheets), its size, and whether a page loads it before its first frame. */
+export function chunksTable(chunks: ChunkWeight[]): Table {
+  const kb = (b: number) => (b / 1024).toFixed(1);
+  const sorted = [...chunks].sort((a, b) => b.gzipBytes - a.gzipBytes);
+  const upFront = (c: ChunkWeight) => (c.upFrontOn.length === 0 ? 'on demand' : c.upFrontOn.includes('index.html') ? `playground${c.upFrontOn.length > 1 ? ` + ${c.upFrontOn.length - 1} lesson pages` : ''}` : `${c.upFrontOn.length} lesson pages`);
+  return {
+    title: 'Chunks of dist/: every script and stylesheet, gzip -9 and gzip\'s default level (6, as a CDN serves it), and who loads it up front',
+    head: ['chunk', 'raw KB', 'gzip -9 KB', 'gzip -6 KB', 'up front on'],
+    rows: sorted.map((c) => [c.path, kb(c.rawBytes), kb(c.gzipBytes), kb(c.gzipDefaultBytes), upFront(c)]),
+    notes: [`${chunks.filter((c) => c.upFrontOn.length === 0).length} of ${chunks.length} chunks load on demand (dynamic import) or are unused by the pages' first frame.`],
   };
 }
 

@@ -210,6 +210,9 @@ export interface Goal {
   variant: Variant | 'both' | null;
 }
 
+/** Issue 17: what the playground may load before its first frame (gzip -9). */
+const FIRST_FRAME_LIMIT = 200 * 1024;
+
 /** Issue 17's chains for lecture FABRIK against FIK (hinges both sides) and for hinge FABRIK against FIK's ball joints. */
 const LECTURE_FABRIK_CHAINS: readonly string[] = ['planar3', 'planar10'];
 const HINGE_FABRIK_CHAINS: readonly string[] = ['spatial7', 'snake100'];
@@ -405,6 +408,16 @@ export function evaluateGoals(allPos: PositionSummary[], scale: ScaleSummary[], 
   }
   goals.push(...mixedGoals(allPos.filter(isMixed)));
   if (baseline) goals.push(...keepGoals(baseline, allPos.filter((s) => !isMixed(s)), pose, scale, alloc));
+  // issue 17: the playground's first frame ≤ 200 KB gzip, lesson pages stay ≤ 150 KB (the page/ goals below)
+  for (const p of (pages ?? []).filter((x) => x.kind === 'playground')) {
+    goals.push({
+      id: `first-frame/${p.page}`,
+      goal: `${p.page} (playground) loads ≤ ${FIRST_FRAME_LIMIT / 1024} KB gzip before its first frame (issue 17)`,
+      measured: `${(p.gzipBytes / 1024).toFixed(1)} KB gzip -9${p.gzipDefaultBytes === undefined ? '' : `, ${(p.gzipDefaultBytes / 1024).toFixed(1)} KB at gzip's default level`}, in ${p.files.length} files`,
+      met: p.gzipBytes <= FIRST_FRAME_LIMIT,
+      variant: null,
+    });
+  }
   for (const p of pages ?? []) {
     goals.push({
       id: `page/${p.page}`,
