@@ -3,9 +3,12 @@
  * targets, the frame loop, and the scene. Panels (src/ui) read it and call its actions; they are
  * told about changes at most ~10 times a second while something runs, at once otherwise.
  *
- * The frame loop (fixed budget): in live IK each lane spends at most `iterationsPerFrame` iterations
- * and 8 ms; in step-through, Play advances `speed` iterations per second through the same `step()`
- * that the Step button calls. The scene is redrawn only when something changed.
+ * The frame loop (fixed budget): in live IK the lanes share FRAME_BUDGET_MS of work a frame, less what
+ * updating the scene takes, each lane at most `iterationsPerFrame` iterations of its run (the
+ * recovery layer's searches only count against the time); live IK has no iteration cap and goes on
+ * while a target is not reached. In step-through, Play advances `speed` iterations per second through
+ * the same `step()` that the Step button calls. The scene is redrawn only when something changed; the
+ * readouts (onFrame) follow every frame, the other panels (onChange) at most ~10 times a second.
  */
 import { Skeleton } from '../core/chain/skeleton';
 import type { ChainDescription } from '../core/chain/types';
@@ -61,6 +64,13 @@ export interface Message { text: string; kind: MessageKind }
 export const SPEEDS = [1, 2, 4, 8, 15, 30, 60] as const;
 
 export const JACOBIAN_SOLVERS: readonly SolverName[] = ['jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls'];
+
+/**
+ * A frame's own work in live IK (solving and updating the scene, not three.js's drawing), ms: 1 ms
+ * under the 8 ms a frame may take, for the loop's own overhead and the spread of one iteration's time
+ * (the solving stops before an iteration that would overrun, judging by the frame's earlier ones).
+ */
+export const FRAME_BUDGET_MS = 7;
 
 interface Lane {
   session: IkSession;
@@ -138,6 +148,10 @@ export class Controller {
   private raf = 0;
   visible = true;
   private readonly listeners = new Set<() => void>();
+  private readonly frameListeners = new Set<() => void>();
+  /** the time updating the scene takes (sync), ms, smoothed: live IK's solving gets the rest of the frame */
+  private syncMs = 0;
+  private syncSamples = 0;
   private readonly messageListeners = new Set<(m: Message) => void>();
   private destroyed = false;
 
@@ -161,14 +175,20 @@ export class Controller {
 
   /** Called when something a panel shows has changed (throttled while running). Returns an unsubscribe. */
   onChange(fn: () => void): () => void { this.listeners.add(fn); return () => this.listeners.delete(fn); }
+  /** Called at every change and after every frame that changed the state, unthrottled (for cheap readouts and controls), and with every onChange. */
+  onFrame(fn: () => void): () => void { this.frameListeners.add(fn); return () => this.frameListeners.delete(fn); }
   onMessage(fn: (m: Message) => void): () => void { this.messageListeners.add(fn); return () => this.messageListeners.delete(fn); }
   message(text: string, kind: MessageKind = 'error'): void { for (const fn of this.messageListeners) fn({ text, kind }); }
 
-  /** Marks the state changed (`scene`: also redraw). */
+  /**
+   * Marks the state changed (`scene`: also redraw). The cheap widgets (onFrame: the readouts, the
+   * Step button's state) follow at once, the other panels with the next frame.
+   */
   changed(scene = true): void {
     if (scene) this.dirty = true;
     this.renderDirty = true;
     this.pending = true;
+    for (const fn of this.frameListeners) fn();
   }
 
   get main(): IkSession | null { return this.lanes[0]?.session ?? null; }
@@ -178,7 +198,8 @@ export class Controller {
   get running(): boolean {
     if (this.playing || (this.viewport?.isDragging ?? false)) return true;
     if (this.mode !== 'ik') return false;
-    for (let i = 0; i < this.lanes.length; i++) if (isActive(this.lanes[i].session.liveStatus())) return true;
+    // live IK goes on until every target is reached (a stalled run still applies its rule)
+    for (let i = 0; i < this.lanes.length; i++) if (this.lanes[i].session.liveStatus() !== 'converged') return true;
     return false;
   }
 
@@ -464,16 +485,31 @@ export class Controller {
 
   // ───────────────────────────── actions ─────────────────────────────
 
-  /** One iteration on every lane (Step). */
+  /**
+   * One iteration on every lane (Step). A lane that has converged takes none (its iteration stays);
+   * when every lane has, Step says so and does nothing.
+   */
   step(): boolean {
     if (this.mode !== 'step') this.setMode('step');
+    if (this.converged) {
+      this.message('Converged: every effector is within tolerance of its target, so Step does nothing. Move the target, or Reset.', 'info');
+      this.changed(false);
+      return false;
+    }
     let ok = true;
     for (const l of this.lanes) {
+      if (l.session.sub === 0 && l.session.status() === 'converged') continue;
       const r = l.session.step();
       if (!r.ok) { ok = false; if (r.message) this.message(this.race ? `${this.laneLabel(this.lanes.indexOf(l))}: ${r.message}` : r.message); }
     }
     this.changed();
     return ok;
+  }
+
+  /** Step-through: whether every lane's run has converged at the iteration shown (Step then does nothing). */
+  get converged(): boolean {
+    if (this.mode !== 'step' || this.lanes.length === 0) return false;
+    return this.lanes.every((l) => l.session.sub === 0 && l.session.status() === 'converged');
   }
 
   /** One CCD joint update (Sub-step). */
@@ -871,6 +907,16 @@ export class Controller {
     return this.mode === 'ik' ? s.liveStatus() : s.status();
   }
 
+  /**
+   * What lane i's status does not say (data-testid="status-detail"): the recovery's search in live
+   * IK, why a stalled run makes no progress, the iteration cap; '' otherwise (IkSession.statusDetail).
+   */
+  statusDetail(i = 0): string {
+    const s = this.lanes[i]?.session;
+    if (!s || this.mode === 'fk') return '';
+    return s.statusDetail(this.mode === 'ik');
+  }
+
   iteration(i = 0): number {
     const s = this.lanes[i]?.session;
     if (!s) return 0;
@@ -881,6 +927,13 @@ export class Controller {
     const s = this.lanes[i]?.session;
     if (!s) return 0;
     return this.mode === 'step' ? s.error : livePositionError(s);
+  }
+
+  /** Largest orientation error of lane i's pose goals, radians (0 without them). */
+  orientationError(i = 0): number {
+    const s = this.lanes[i]?.session;
+    if (!s || !this.rotations) return 0;
+    return this.mode === 'step' ? s.orientationError : maxOrientationError(s.problem);
   }
 
   /** The trace explaining what is shown on lane i (the last iteration, or the partial sweep). */
@@ -902,7 +955,7 @@ export class Controller {
       iteration: this.iteration(),
       subStep: this.mode === 'step' ? s?.sub ?? 0 : 0,
       error: this.error(),
-      orientationError: !s || !this.rotations ? 0 : this.mode === 'step' ? s.orientationError : maxOrientationError(s.problem),
+      orientationError: this.orientationError(),
       status: this.status(),
       playing: this.playing,
       q: s ? Array.from(s.skeleton.q) : [],
@@ -990,6 +1043,8 @@ export class Controller {
     this.frameNow = this.lastTime;
     this.frameDt = dtMs / 1000;
     for (let i = 0; i < n && this.lanes.length > 0; i++) { this.frameNow += dtMs; this.frame(false, draw); }
+    // the readouts show the state the frames left, as state() does
+    for (const fn of this.frameListeners) fn();
     return this.renderCount + this.syncCount - before;
   }
 
@@ -999,7 +1054,8 @@ export class Controller {
     const t0 = performance.now();
     let work = false;
     if (this.mode === 'ik') {
-      const budget = 8 / this.lanes.length;
+      // the frame's budget, less what updating the scene will take, shared by the lanes
+      const budget = Math.max(1, FRAME_BUDGET_MS - this.syncMs) / this.lanes.length;
       for (let i = 0; i < this.lanes.length; i++) {
         if (this.lanes[i].session.live(this.iterationsPerFrame, budget) > 0) { work = true; this.dirty = true; this.pending = true; }
       }
@@ -1024,7 +1080,20 @@ export class Controller {
       }
       if (!this.anyActive()) this.playing = false;
     }
-    if (this.dirty) { this.sync(); this.dirty = false; this.renderDirty = true; if (!draw) this.syncCount++; }
+    const changed = this.dirty;
+    if (this.dirty) {
+      // the scene update's time, for live IK's budget: sampled every 16th update (each clock reading
+      // allocates a number, and a frame should allocate next to nothing)
+      if ((this.syncSamples++ & 15) === 0) {
+        const ts = performance.now();
+        this.sync();
+        // the low envelope of the samples: down fast, up slowly (a sample the machine preempted is long
+        // and would shrink the solving budget for nothing)
+        const ms = performance.now() - ts;
+        this.syncMs = this.syncMs === 0 ? ms : ms < this.syncMs ? 0.5 * (this.syncMs + ms) : 0.95 * this.syncMs + 0.05 * ms;
+      } else this.sync();
+      this.dirty = false; this.renderDirty = true; if (!draw) this.syncCount++;
+    }
     if (draw && this.renderDirty && this.viewport) { this.viewport.render(); this.renderDirty = false; this.renderCount++; work = true; }
     if (work) {
       const ms = performance.now() - t0;
@@ -1034,7 +1103,14 @@ export class Controller {
       this.pending = false;
       this.lastNotify = now;
       for (const fn of this.listeners) fn();
-    }
+    } else if (notify && changed) for (const fn of this.frameListeners) fn();
+  }
+
+  /** Brings the panels and readouts up to date now, without drawing (after a script's call). */
+  syncPanels(): void {
+    if (this.dirty) { this.sync(); this.dirty = false; this.renderDirty = true; }
+    if (this.pending) { this.pending = false; for (const fn of this.listeners) fn(); }
+    for (const fn of this.frameListeners) fn();
   }
 
   /** Draws right away (for tests and screenshots that need the newest frame). */
@@ -1043,6 +1119,7 @@ export class Controller {
     if (this.viewport) { this.viewport.render(); this.renderCount++; }
     this.renderDirty = false;
     if (this.pending) { this.pending = false; for (const fn of this.listeners) fn(); }
+    for (const fn of this.frameListeners) fn();
   }
 
   /** Copies the core's state into each lane's LaneInput and hands it to the scene. Allocates nothing. */

@@ -201,11 +201,23 @@ async function start(): Promise<void> {
   });
 
   // ── URL ──
+  // the address bar follows the state at once; browsers throttle history.replaceState called very
+  // often (Chromium: more than 200 times in 10 s), so writes spend tokens of a small bucket (a burst
+  // of URL_BURST, then one every URL_INTERVAL_MS), and a change that finds none is written as soon as
+  // one comes back, never dropped
+  const URL_BURST = 4, URL_INTERVAL_MS = 150;
+  let urlTokens = URL_BURST;
+  let urlRefilled = performance.now();
   let urlTimer = 0;
+  let urlSeq = 0;
   let lastQuery = '';
   const scheduleUrl = () => {
-    window.clearTimeout(urlTimer);
-    urlTimer = window.setTimeout(() => void writeUrl(), c.running ? 800 : 250);
+    if (urlTimer) return; // a write is already due, and will read the state then
+    const now = performance.now();
+    urlTokens = Math.min(URL_BURST, urlTokens + (now - urlRefilled) / URL_INTERVAL_MS);
+    urlRefilled = now;
+    if (urlTokens >= 1) { urlTokens -= 1; void writeUrl(); return; }
+    urlTimer = window.setTimeout(() => { urlTimer = 0; scheduleUrl(); }, (1 - urlTokens) * URL_INTERVAL_MS);
   };
   const linkState = (): LinkState => {
     const s = c.linkState();
@@ -219,8 +231,9 @@ async function start(): Promise<void> {
   };
   const writeUrl = async () => {
     if (!c.description) return;
+    const seq = ++urlSeq;
     const q = await encodeState(linkState());
-    if (q === lastQuery) return;
+    if (seq !== urlSeq || q === lastQuery) return; // a later write has the newer state
     lastQuery = q;
     try { history.replaceState(null, '', `${location.pathname}?${q}`); } catch { /* a very long URL: keep the old one */ }
   };
@@ -368,8 +381,8 @@ async function start(): Promise<void> {
     step: () => { c.step(); c.flush(); return c.state(); },
     subStep: () => { c.subStep(); c.flush(); return c.state(); },
     stepBack: () => { c.stepBack(); c.flush(); return c.state(); },
-    play: () => c.play(),
-    pause: () => c.pause(),
+    play: () => { c.play(); c.syncPanels(); },
+    pause: () => { c.pause(); c.syncPanels(); },
     reset: () => { c.reset(); c.flush(); return c.state(); },
     link: () => currentLink(),
     ready,

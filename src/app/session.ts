@@ -6,6 +6,13 @@
  * the next sweep (ccdPartialSweep from the state recorded before it). Live IK steps without recording
  * (it allocates nothing per iteration) and keeps its error curve and trail in fixed ring buffers.
  *
+ * Live IK has no iteration cap: while the target is not reached it iterates every frame within the
+ * frame's budget. A run that makes no progress is 'stalled' and still applies its rule, one iteration
+ * a frame (the lecture variant stays honest; statusDetail says why: limits, a singular pose, a local
+ * minimum). With the recovery layer (core/ik/layers/recovery.ts) a stalled or crawling run searches
+ * for a way out instead: continuation from the last pose that reached its target, null-space motion,
+ * restarts; the pose shown changes only when a search reaches the target, and the detail names it.
+ *
  * "Run": the iterations since the start pose `q0`. Changing the target, the solver, its options or the
  * locks starts a new run from the pose shown, so that (q0, target, solver, options, iteration) always
  * reproduces the picture (that is what a link stores).
@@ -16,7 +23,9 @@ import { SOLVERS } from '../core/ik/index';
 import { IkHistory, cloneTrace } from '../core/ik/history';
 import { makeProblem, maxOrientationError, maxPositionError } from '../core/ik/goals';
 import { anyGoalOutOfReach, isConverged, withDefaults } from '../core/ik/solve';
-import { ENHANCED_PRESET } from '../core/ik/registry';
+import { ENHANCED_PRESET, layerOn } from '../core/ik/registry';
+import { LiveRecovery, createDiagnosisWorkspace, describeRecovery, describeStall, diagnoseStall } from '../core/ik/layers/recovery';
+import type { JacobianWorkspace } from '../core/ik/jacobianCommon';
 import { ccdPartialSweep, ccdUpdateCount, type CcdWorkspace } from '../core/ik/ccd';
 import type { IkProblem, Obstacle, Solver, SolverName, SolverOptions, StepTrace } from '../core/ik/types';
 import type { RunStatus } from './types';
@@ -49,11 +58,23 @@ export class IkSession {
   /** the trace of the partial sweep shown when sub > 0 */
   private partial: StepTrace | null = null;
 
-  /** live IK: iterations since the last change, the latest trace (owned by the workspace) */
+  /** live IK: iterations since the last change (the recovery's searches included), the latest trace (owned by the workspace) */
   liveIterations = 0;
   liveTrace: StepTrace | null = null;
   private liveSlow = 0;
   private livePrevious = Infinity;
+  /** live IK: iterations of the run shown since the last change, and the total error at the start of the current window of `maxIterations` of them (a run that lowers it by less than a tenth in a window crawls) */
+  private liveShown = 0;
+  private liveWindowError = Infinity;
+  /** live IK: the pose before the iteration of a stalled frame (an iteration that moves nothing is not counted) */
+  private readonly liveBefore: Float64Array;
+  /** the recovery layer's search (live IK, with the layer on), or null */
+  recovery: LiveRecovery | null = null;
+  /** the goals' Jacobian for the stall diagnosis (made on the first stall) */
+  private diagnosisWorkspace: JacobianWorkspace | null = null;
+  /** the status detail, remade only when what it says changes */
+  private detailKey = '';
+  private detailText = '';
   /** live IK ring buffers: error per iteration and the first goal's effector per iteration */
   readonly liveErrors = new Float64Array(LIVE_CAPACITY);
   readonly liveTrail = new Float64Array(3 * LIVE_CAPACITY);
@@ -83,6 +104,7 @@ export class IkSession {
     this.solverName = solverName;
     this.solver = SOLVERS[solverName];
     this.options = withDefaults(options);
+    this.liveBefore = new Float64Array(sk.dof);
     if (q0) this.setPose(q0);
     this.rebuildWorkspace();
     this.restart();
@@ -104,6 +126,8 @@ export class IkSession {
       this.workspace = null;
       this.solverError = e instanceof Error ? e.message : String(e);
     }
+    this.recovery = this.workspace !== null && layerOn(this.options, 'recovery') ? new LiveRecovery(this.problem, this.solver, this.options) : null;
+    this.diagnosisWorkspace = null;
   }
 
   /** Whether the solver's enhanced variant can work on this problem (when this one cannot: lecture FABRIK on a slide). */
@@ -179,6 +203,8 @@ export class IkSession {
     this.sub = 0;
     this.partial = null;
     this.resetLive();
+    // the pose shown reaches its own effectors' poses: the first continuation starts here
+    this.recovery?.rememberPose();
   }
 
   /** Back to a pose (Reset): a new run from q. */
@@ -192,7 +218,10 @@ export class IkSession {
     this.liveTrace = null;
     this.liveSlow = 0;
     this.livePrevious = Infinity;
+    this.liveShown = 0;
+    this.liveWindowError = Infinity;
     this.liveCount = 0;
+    this.recovery?.reset();
   }
 
   private effectorPositions(): Float64Array {
@@ -244,12 +273,41 @@ export class IkSession {
   /** whether the goals include orientations (kept so the live loop does not search for it) */
   private get pose(): boolean { return this.problem.goals.length > 0 && this.problem.goals[0].rotation !== null; }
 
+  /** Live IK's status: no iteration cap; 'iterating' while the recovery searches. */
   liveStatus(): RunStatus {
     const e = maxPositionError(this.problem), o = this.pose ? maxOrientationError(this.problem) : 0;
     if (isConverged(this.problem, this.options, e, o)) return 'converged';
+    if (this.recovery !== null && this.recovery.report.state === 'searching') return 'iterating';
     if (this.liveSlow >= this.options.stallIterations) return anyGoalOutOfReach(this.problem) ? 'unreachable' : 'stalled';
-    if (this.liveIterations >= this.options.maxIterations) return anyGoalOutOfReach(this.problem) ? 'unreachable' : 'max-iterations';
     return this.liveIterations === 0 ? 'ready' : 'iterating';
+  }
+
+  /**
+   * What the status does not say (the page's data-testid="status-detail"): in live IK what the
+   * recovery is doing or did ("restart 3 of 100 from a spread start", "reached by continuing from the
+   * nearest solution"), and for a stalled run why it makes no progress (joints at limits, a singular
+   * pose, a local minimum); '' when there is nothing to add. The text is remade only when it changes.
+   */
+  statusDetail(live: boolean): string {
+    const status = live ? this.liveStatus() : this.status();
+    const r = this.recovery?.report;
+    const searching = live && r !== undefined && r.state !== 'idle';
+    const key = `${live}|${status}|${live ? this.liveIterations === 0 : this.cursor}|${searching ? `${r!.state}|${r!.stage}|${r!.step}|${r!.restart}` : ''}`;
+    if (key === this.detailKey) return this.detailText;
+    this.detailKey = key;
+    const parts: string[] = [];
+    if (searching) parts.push(describeRecovery(r!));
+    if (status === 'stalled') parts.push(this.diagnosis());
+    else if (status === 'unreachable') parts.push('out of reach: the chain gets as close as it can');
+    else if (status === 'max-iterations') parts.push(`the iteration cap (${this.options.maxIterations}) is reached`);
+    this.detailText = parts.filter((p) => p).join('; ');
+    return this.detailText;
+  }
+
+  /** Why the pose shown makes no progress (core/ik/layers/recovery.ts diagnoseStall). */
+  private diagnosis(): string {
+    this.diagnosisWorkspace ??= createDiagnosisWorkspace(this.problem);
+    return describeStall(diagnoseStall(this.problem, this.diagnosisWorkspace), this.skeleton.variableNames);
   }
 
   private runStep(count: number): StepTrace {
@@ -272,8 +330,12 @@ export class IkSession {
     return trace;
   }
 
-  /** One iteration from the state at `cursor` (a shown partial sweep is completed). Recorded. */
+  /**
+   * One iteration from the state at `cursor` (a shown partial sweep is completed). Recorded. A run
+   * that has converged takes no more iterations (its iteration count stays).
+   */
   step(): StepResult {
+    if (this.sub === 0 && this.status() === 'converged') return { ok: false, message: 'Converged: the effector is within tolerance of its target, so there is nothing to step. Move the target or Reset.' };
     if (this.cursor >= MAX_RECORDED) return { ok: false, message: `This run has recorded ${MAX_RECORDED} iterations, the most the playground keeps. Reset to start again.` };
     this.history.restore(this.skeleton, this.cursor);
     const t = this.guardedStep(Infinity);
@@ -364,35 +426,84 @@ export class IkSession {
   }
 
   /**
-   * Live IK: up to `maxIterations` iterations within `budgetMs`, unless converged or stalled.
-   * Not recorded; allocates nothing (the solver's workspace and trace are reused; the clock is read
-   * directly: a clock passed in as a function returned its time as a boxed number, 16 B a call).
+   * Live IK, one frame: up to `maxIterations` iterations of the run shown within `budgetMs`
+   * (milliseconds; it stops before an iteration that would overrun, from the time the last ones
+   * took), until the targets are reached. A run that makes no progress applies its rule once a frame,
+   * and an iteration that moves no joint is not counted (so a stalled page stays idle). With the
+   * recovery layer, a run that stalls, or crawls (lowers its error by less than a tenth in
+   * `maxIterations` iterations), starts the recovery's search, which then takes half of each frame until it reaches
+   * the target (the pose shown jumps there; statusDetail names the search) or has tried everything.
+   * Returns the iterations done. Not recorded; allocates nothing (the solver's workspace and trace are
+   * reused; the clock is read directly: a clock passed in as a function returned its time as a boxed
+   * number, 16 B a call).
    */
   live(maxIterations: number, budgetMs: number): number {
     if (!this.workspace) return 0;
     const t0 = performance.now();
+    const sk = this.skeleton, options = this.options, rec = this.recovery;
     let done = 0;
-    const sk = this.skeleton;
-    while (done < maxIterations) {
-      const status = this.liveStatus();
-      if (status !== 'ready' && status !== 'iterating') break;
+    if (rec !== null && rec.report.state === 'searching') {
+      done = rec.search(budgetMs / 2, t0);
+      this.liveIterations += done;
+      if ((rec.report.state as string) === 'recovered') {
+        // the pose shown is the search's result, which reaches the targets
+        this.liveTrace = null;
+        this.liveSlow = 0;
+        this.livePrevious = maxPositionError(this.problem) + (this.pose ? maxOrientationError(this.problem) : 0);
+        this.pushLive(this.livePrevious);
+        return done;
+      }
+    }
+    const status = this.liveStatus();
+    if (status === 'converged') return done;
+    const stuck = this.liveSlow >= options.stallIterations;
+    if (stuck) this.liveBefore.set(sk.q);
+    const cap = stuck ? 1 : maxIterations;
+    const start = done > 0 ? performance.now() : t0;
+    let shown = 0;
+    while (shown < cap) {
       let trace: StepTrace;
       try {
-        trace = this.solver.step(this.problem, this.workspace, this.options);
+        trace = this.solver.step(this.problem, this.workspace, options);
       } catch {
         break;
       }
       let bad = false;
       for (let v = 0; v < sk.dof; v++) if (!Number.isFinite(sk.q[v])) { bad = true; break; }
       if (bad) { sk.q.fill(0); sk.clampToLimits(); sk.forward(); break; }
+      shown++;
+      if (stuck && !moved(sk.q, this.liveBefore)) {
+        // the rule moved nothing: the pose stays exactly, and the iteration is not counted
+        sk.q.set(this.liveBefore);
+        sk.forward();
+        return done;
+      }
       this.liveTrace = trace;
       this.liveIterations++;
+      this.liveShown++;
       done++;
       const total = trace.errorAfter + trace.orientationErrorAfter;
-      this.liveSlow = this.livePrevious - total <= this.options.stallThreshold * Math.max(this.livePrevious, 1e-12) ? this.liveSlow + 1 : 0;
+      this.liveSlow = this.livePrevious - total <= options.stallThreshold * Math.max(this.livePrevious, 1e-12) ? this.liveSlow + 1 : 0;
       this.livePrevious = Math.min(this.livePrevious, total);
       this.pushLive(total);
-      if (performance.now() - t0 > budgetMs) break;
+      // converged (isConverged, written out: a call with two numbers may box them, 16 B each, every iteration)
+      if (trace.errorAfter <= options.tolerance && (!this.pose || trace.orientationErrorAfter <= options.orientationTolerance)) {
+        if (rec !== null) { rec.reset(); rec.remember(); }
+        break;
+      }
+      if (rec !== null && rec.report.state === 'idle') {
+        // a window of maxIterations iterations that lowered the error by less than a tenth: the run
+        // crawls (CCD on a long chain gains far more, about half its error every 100 sweeps)
+        let crawls = false;
+        if (this.liveShown % options.maxIterations === 0) {
+          crawls = total > 0.9 * this.liveWindowError;
+          this.liveWindowError = total;
+        }
+        if ((this.liveSlow >= options.stallIterations || crawls) && !anyGoalOutOfReach(this.problem)) { rec.begin(); break; }
+      }
+      // stop before an iteration that would overrun the budget (one takes about the mean of this frame's)
+      const now = performance.now();
+      if (now - t0 + (now - start) / shown > budgetMs) break;
     }
     return done;
   }
@@ -408,4 +519,10 @@ export class IkSession {
     if (g) this.skeleton.effectorPosition(g.effector, this.liveTrail, 3 * this.liveCount);
     this.liveCount++;
   }
+}
+
+/** Whether some joint variable changed by more than rounding (1e-12 rad or m) from `before`. */
+function moved(q: Float64Array, before: Float64Array): boolean {
+  for (let v = 0; v < q.length; v++) if (Math.abs(q[v] - before[v]) > 1e-12) return true;
+  return false;
 }

@@ -14,7 +14,7 @@ import type { SolverName, SolverOptions, Variant } from '../core/ik/types';
 
 export type ParamKey = OptionKey | 'iterationsPerFrame';
 
-export const ITERATIONS_PER_FRAME_DEFAULT = 20;
+export const ITERATIONS_PER_FRAME_DEFAULT = 1000;
 
 /** The page's own option (live IK's budget per frame), in the registry's shape. */
 export const ITERATIONS_PER_FRAME: OptionSpec = {

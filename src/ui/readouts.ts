@@ -1,6 +1,9 @@
 /**
  * The numbers over the scene: iteration, error, status (data-testid "iteration", "error", "status",
- * each holding just its value) and the frame time; and, in a race, a caption per lane.
+ * each holding just its value), what the status does not say (data-testid "status-detail": the
+ * live-IK recovery's search, why a run stalled) and the frame time; and, in a race, a caption per
+ * lane, placed clear of those badges. They follow every frame (Controller.onFrame), so they show what
+ * state() returns as soon as a window.playground call returns.
  */
 import type { Controller } from '../app/controller';
 import { labelOf } from '../app/controller';
@@ -21,6 +24,8 @@ export class Readouts {
   private readonly effector: HTMLElement;
   private readonly orientation: HTMLElement;
   private readonly orientationChip: HTMLElement;
+  private readonly detail: HTMLElement;
+  private readonly detailChip: HTMLElement;
 
   constructor(private readonly c: Controller, opts: { frameTime?: boolean } = {}) {
     this.iteration = h('span', { class: 'kp-readout-value', 'data-testid': 'iteration' }, '0');
@@ -33,16 +38,24 @@ export class Readouts {
     this.effector = h('span', { class: 'kp-readout-value' }, '');
     this.orientation = h('span', { class: 'kp-readout-value' }, '');
     this.orientationChip = h('div', { class: 'kp-readout kp-readout-run', title: 'Largest orientation error of the pose goals' }, h('span', { class: 'kp-readout-label' }, 'Turn'), this.orientation);
+    this.detail = h('span', { class: 'kp-readout-value', 'data-testid': 'status-detail' }, '');
+    this.detailChip = h('div', { class: 'kp-readout kp-readout-run kp-readout-detail' }, this.detail);
+    // a sentence: it may wrap, so its lines get room (set through CSSOM: the page's CSP refuses style attributes)
+    this.detailChip.style.lineHeight = '1.3';
+    this.detailChip.style.maxWidth = '100%';
+    this.detailChip.hidden = true;
     this.el = h('div', { class: 'kp-readouts' },
       h('div', { class: 'kp-readout kp-readout-solver' }, h('span', { class: 'kp-readout-label' }, 'Solver'), this.solver),
       h('div', { class: 'kp-readout kp-readout-run' }, h('span', { class: 'kp-readout-label' }, 'Iteration'), this.iteration),
       h('div', { class: 'kp-readout kp-readout-run' }, h('span', { class: 'kp-readout-label' }, 'Error'), this.error, this.errorHuman, h('span', { class: 'kp-readout-unit' }, 'm')),
       this.orientationChip,
       this.statusChip,
+      this.detailChip,
       h('div', { class: 'kp-readout kp-readout-effector' }, h('span', { class: 'kp-readout-label' }, 'Effector'), this.effector, h('span', { class: 'kp-readout-unit' }, 'm')),
       (this.frameChip = opts.frameTime ? h('div', { class: 'kp-readout kp-readout-frame', title: 'Work per frame: solving, drawing' }, h('span', { class: 'kp-readout-label' }, 'Frame'), this.frame, h('span', { class: 'kp-readout-unit' }, 'ms')) : null),
     );
     c.onChange(() => this.update());
+    c.onFrame(() => this.update());
     this.update();
   }
 
@@ -54,11 +67,14 @@ export class Readouts {
     setText(this.error, plain(e, 6));
     setText(this.errorHuman, num(e, 3));
     this.orientationChip.hidden = !c.rotations;
-    if (c.rotations) setText(this.orientation, `${fixed((c.state().orientationError * 180) / Math.PI, 1)}°`);
+    if (c.rotations) setText(this.orientation, `${fixed((c.orientationError() * 180) / Math.PI, 1)}°`);
     const st = c.status();
     setText(this.status, st);
     this.status.title = STATUS_TEXT[st] ?? st;
     this.statusChip.dataset.status = st;
+    const detail = c.statusDetail();
+    setText(this.detail, detail);
+    this.detailChip.hidden = detail === '';
     this.statusChip.classList.toggle('kp-readout-run', st === 'fk');
     this.el.dataset.mode = c.mode;
     const sk = c.skeleton;
@@ -69,7 +85,11 @@ export class Readouts {
   }
 }
 
-/** Lane captions for a race: solver (with its variant when two lanes run the same solver), iteration, error, status over each lane. */
+/**
+ * Lane captions for a race: solver (with its variant when two lanes run the same solver), iteration,
+ * error, status over each lane, at the lane's top left, moved down below any badge over the scene
+ * (the readouts, the view buttons) that would cover it, at any size or theme.
+ */
 export class LaneCaptions {
   readonly el: HTMLElement;
   private items: { root: HTMLElement; name: HTMLElement; value: HTMLElement }[] = [];
@@ -77,6 +97,7 @@ export class LaneCaptions {
   constructor(private readonly c: Controller) {
     this.el = h('div', { class: 'kp-lane-captions', 'aria-hidden': 'true' });
     c.onChange(() => this.update());
+    c.onFrame(() => this.update());
   }
 
   update(): void {
@@ -85,6 +106,7 @@ export class LaneCaptions {
     while (this.items.length < n) {
       const name = h('strong'), value = h('span');
       const root = h('div', { class: 'kp-lane-caption' }, name, value);
+      root.style.marginTop = '0';
       this.items.push({ root, name, value });
       this.el.append(root);
     }
@@ -94,11 +116,42 @@ export class LaneCaptions {
     this.items.forEach((it, i) => {
       const r = rects[i];
       it.root.style.left = `${r.x + 8}px`;
-      it.root.style.top = `${r.y + 8}px`;
       it.root.style.maxWidth = `${Math.max(80, r.width - 16)}px`;
       setText(it.name, c.laneLabel(i));
       setText(it.value, ` · it ${c.iteration(i)} · ${num(c.error(i), 2)} m · ${c.status(i)}`);
       it.root.dataset.status = c.status(i);
+    });
+    this.place(rects);
+  }
+
+  /** Each caption's top: the lane's top, or below the lowest badge it would overlap. */
+  private place(rects: readonly { x: number; y: number; width: number; height: number }[]): void {
+    const scene = this.el.parentElement;
+    const origin = this.el.getBoundingClientRect();
+    const badges: DOMRect[] = [];
+    if (scene) {
+      for (const b of scene.querySelectorAll<HTMLElement>('.kp-hud .kp-readout, .kp-view-tools')) {
+        const box = b.getBoundingClientRect();
+        if (box.width > 0 && box.height > 0) badges.push(box);
+      }
+    }
+    this.items.forEach((it, i) => {
+      const r = rects[i];
+      const width = it.root.getBoundingClientRect().width || r.width - 16;
+      const height = it.root.getBoundingClientRect().height || 24;
+      const left = origin.left + r.x + 8, right = left + width;
+      let top = origin.top + r.y + 8;
+      // push it down past every badge it overlaps (badges lie in rows: a few passes settle it)
+      for (let pass = 0; pass < 4; pass++) {
+        let moved = false;
+        for (const b of badges) {
+          if (b.right <= left || b.left >= right || b.bottom <= top || b.top >= top + height) continue;
+          top = b.bottom + 6;
+          moved = true;
+        }
+        if (!moved) break;
+      }
+      it.root.style.top = `${top - origin.top}px`;
     });
   }
 }

@@ -1,7 +1,8 @@
 /**
  * The step-through controls: Step back, Sub-step (CCD), Step, Play/Pause, Reset, the speed and a
  * scrubber over the recorded iterations. Accessible names are the button texts ("Step", "Play" —
- * which reads "Pause" while playing — …), as the scripting interface documents.
+ * which reads "Pause" while playing — …), as the scripting interface documents. Step is disabled
+ * once the run shown has converged.
  */
 import type { Controller } from '../app/controller';
 import { SPEEDS } from '../app/controller';
@@ -42,7 +43,17 @@ export class Transport {
       ),
     );
     c.onChange(() => this.update());
+    // at once (Controller.onFrame): Step is enabled as soon as a converged run's target moves
+    c.onFrame(() => this.updateStep());
     this.update();
+  }
+
+  /** Step: disabled while the run shown has converged (a converged run takes no more iterations). */
+  private updateStep(): void {
+    const converged = this.c.converged;
+    this.stepBtn.disabled = converged;
+    const title = converged ? 'Converged: nothing to step (move the target, or Reset)' : 'One iteration (→)';
+    if (this.stepBtn.title !== title) this.stepBtn.title = title;
   }
 
   update(): void {
@@ -56,7 +67,7 @@ export class Transport {
     this.sub.title = this.sub.disabled ? 'Sub-step works with CCD (one joint at a time)' : 'One joint update of the next CCD sweep (.)';
     this.back.disabled = !step || !s || (s.cursor === 0 && s.sub === 0);
     this.back.title = 'Back one iteration (←)';
-    this.stepBtn.title = 'One iteration (→)';
+    this.updateStep();
     this.playBtn.title = 'Play or pause (Space)';
     this.resetBtn.title = 'Back to the start pose (R)';
     const recorded = s ? s.recorded : 0;

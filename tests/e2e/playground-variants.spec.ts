@@ -75,8 +75,9 @@ test.describe('variants', () => {
   });
 
   test('the page\'s default CCD and Jacobian transpose step the slide\'s rules exactly (planar3)', async ({ page }) => {
-    // CCD, the page's default solver and variant
-    let s = await open(page, CASE);
+    // CCD, the page's default solver and variant; a tolerance the steps below do not reach, so that
+    // every one of them is taken (a converged run takes no more iterations)
+    let s = await open(page, `${CASE}&tolerance=1e-12`);
     expect(s.solver).toBe('ccd');
     expect(s.variant).toBe('lecture');
     await expect(variantBox(page)).toHaveValue('lecture');
