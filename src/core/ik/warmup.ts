@@ -71,17 +71,36 @@ interface Job {
 
 interface WarmUpState {
   jobs: Job[] | null;
-  /** the job at hand and how many solves it has had */
+  /** the round (every job has had round·TURN solves) and the job whose turn it is */
+  round: number;
   job: number;
-  done: number;
   solves: number;
   ms: number;
   random: () => number;
 }
 
-const state: WarmUpState = { jobs: null, job: 0, done: 0, solves: 0, ms: 0, random: mulberry32(17) };
+const state: WarmUpState = { jobs: null, round: 0, job: 0, solves: 0, ms: 0, random: mulberry32(17) };
+
+/**
+ * Solves a job's turn: the jobs take turns, TURN solves each, round after round, so that every
+ * solver's code becomes hot early and is compiled (V8 compiles optimised code on a background thread)
+ * long before the last round, rather than the last solver's just as warmUp says it is done.
+ */
+const TURN = 10;
+const ROUNDS = Math.ceil(WARM_UP_SOLVES / TURN);
+
+/**
+ * How many options objects warmUp makes and drops before its own: V8 gives the first objects an
+ * object spread makes (withDefaults's) a provisional shape and the later ones another, and optimised
+ * code that saw only one kind is thrown away at the first object of the other ("wrong map"; measured:
+ * warmed lecture CCD ran 2–3× slower for hundreds of solves when its options were the first made).
+ * Made past that point, the warm-up's options have the shape the caller's later ones have. (Not needed
+ * once presetOptions builds its copies as one object literal, whose shape is settled from the first.)
+ */
+const SETTLE_OPTIONS = 16;
 
 function createJobs(): Job[] {
+  for (let i = 0; i < SETTLE_OPTIONS; i++) withDefaults({ variant: VARIANTS[i % 2] });
   const jobs: Job[] = [];
   // the lecture variant first (the page opens in it), each solver on both chains
   for (const variant of VARIANTS) {
@@ -95,13 +114,7 @@ function createJobs(): Job[] {
   return jobs;
 }
 
-/**
- * A job's chain, problem, options and workspace, made as it starts, not all at once beforehand: V8
- * gives the first few objects made at a site (withDefaults's options, for one) a provisional shape
- * and later ones their settled shape, and optimised code that saw only the first kind is thrown away
- * at the first object of the other (measured: warmed CCD ran 3× slower than its steady speed for
- * hundreds of solves when its options were among the first made).
- */
+/** A job's chain, problem, options and workspace, made at its first turn. */
 function startJob(job: Job): void {
   const skeleton = new Skeleton(job.chain);
   const problem = makeProblem(skeleton, [{ position: [0, 0, 0] }]);
@@ -143,29 +156,29 @@ function warmUpSolve(job: Job, k: number): void {
 function noStep(): void { /* (a hook that reads nothing) */ }
 
 /**
- * Runs warm-up solves for about `budgetMs` milliseconds (at least one solve; a solve on these chains
- * takes well under a millisecond once warm, a few at first), continuing where the last call stopped.
- * Returns true once every solver has had its WARM_UP_SOLVES solves on both chains in both variants
- * (then it does nothing more).
+ * Runs warm-up solves for about `budgetMs` milliseconds (at least one turn of TURN solves; a solve on
+ * these chains takes well under a millisecond once warm, a few at first), continuing where the last
+ * call stopped. Returns true once every solver has had its WARM_UP_SOLVES solves on both chains in
+ * both variants (then it does nothing more).
  */
 export function warmUp(budgetMs: number): boolean {
   const start = performance.now();
   if (state.jobs === null) state.jobs = createJobs();
   const jobs = state.jobs;
-  while (state.job < jobs.length) {
+  while (state.round < ROUNDS) {
     const job = jobs[state.job];
     if (job.options === null) startJob(job);
-    warmUpSolve(job, state.done);
-    state.solves++;
-    if (++state.done >= WARM_UP_SOLVES) { state.job++; state.done = 0; }
+    for (let i = 0; i < TURN; i++) warmUpSolve(job, state.round * TURN + i);
+    state.solves += TURN;
+    if (++state.job >= jobs.length) { state.job = 0; state.round++; }
     if (performance.now() - start >= budgetMs) break;
   }
   state.ms += performance.now() - start;
-  return state.job >= jobs.length;
+  return state.round >= ROUNDS;
 }
 
 /** How far the warm-up has come: done, solves run, milliseconds spent in warmUp. */
 export function warmUpProgress(): { done: boolean; solves: number; ms: number; total: number } {
-  const total = CHAINS.length * SOLVERS.length * VARIANTS.length * WARM_UP_SOLVES;
-  return { done: state.jobs !== null && state.job >= state.jobs.length, solves: state.solves, ms: state.ms, total };
+  const total = CHAINS.length * SOLVERS.length * VARIANTS.length * ROUNDS * TURN;
+  return { done: state.round >= ROUNDS, solves: state.solves, ms: state.ms, total };
 }
