@@ -204,7 +204,11 @@ export const OPTIONS: Readonly<Record<OptionKey, OptionSpec>> = specs([
 ]);
 
 function specs(list: Omit<OptionSpec, 'default'>[]): Record<OptionKey, OptionSpec> {
-  const out = {} as Record<OptionKey, OptionSpec>;
+  // an object without a prototype: built key by key in the options' own order, a plain object would
+  // share its hidden class with every options object, and V8 would then store all their numbers
+  // boxed (it generalises a shared field's representation to hold these spec records), which made
+  // the solvers allocate wherever an option meets a computed number
+  const out = Object.create(null) as Record<OptionKey, OptionSpec>;
   for (const s of list) out[s.key] = { ...s, default: DEFAULT_OPTIONS[s.key] } as OptionSpec;
   for (const key of Object.keys(DEFAULT_OPTIONS) as OptionKey[]) if (!out[key]) throw new Error(`registry: option ${key} has no spec`);
   return out;
