@@ -40,6 +40,8 @@ export function oursAdapter(name: SolverName, variant: Variant | null, chain: Ch
   const problems = targets.map((t) => makeProblem(sk, [{ position: t }]));
   const workspace = solver.createWorkspace(problems[0] ?? makeProblem(sk, [{ position: [0, 0, 0] }]), opts);
   const zeros = new Float64Array(sk.dof);
+  // the workspace and the result's q reused across solves (solve()'s hooks), as a page or a game loop would
+  const hooks = { workspace, q: new Float64Array(sk.dof) };
   let lastError = NaN;
   return {
     name,
@@ -52,7 +54,7 @@ export function oursAdapter(name: SolverName, variant: Variant | null, chain: Ch
     solve(i) {
       // the straight start; solve() itself clamps q and runs forward kinematics first (setQ would run them twice)
       sk.q.set(zeros);
-      const r = solve(problems[i], solver, opts, { workspace });
+      const r = solve(problems[i], solver, opts, hooks);
       lastError = r.positionError;
       return r.iterations;
     },

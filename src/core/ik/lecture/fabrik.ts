@@ -152,15 +152,21 @@ export function lectureFabrikStep(problem: IkProblem, L: LectureFabrik, trace: S
   void options; // (lecture FABRIK has no parameters; the loop's options are read by solve())
   const sk = problem.skeleton, P = L.P;
   if (sk.clampToLimits()) sk.forward();
+  // (the layers' record is all zero after a lecture step: reset it only after another kind)
+  if (trace.variant !== 'lecture') resetLayerTrace(trace.layers!);
   trace.variant = 'lecture';
   trace.saddle = false;
-  resetLayerTrace(trace.layers!);
   recordDistance(problem, trace, false);
   // the state: the last iteration's points while q is the one it set, else the pose of the joints
   if (!L.valid || !sameValues(L.qAfter, sk.q)) readPoints(sk, P);
   if (outOfReach(problem, L)) {
     stretch(problem, L);
     if (detail) trace.fabrik!.forward.set(P);
+  } else if (L.path.length > 0) {
+    // one chain: Algorithm 1 as printed
+    forwardReachingChain(problem, L);
+    if (detail) trace.fabrik!.forward.set(P);
+    backwardReachingChain(problem, L);
   } else {
     forwardReaching(problem, L);
     if (detail) trace.fabrik!.forward.set(P);
@@ -222,8 +228,32 @@ function stretch(problem: IkProblem, L: LectureFabrik): void {
   }
 }
 
+/** Forward reaching along one chain (the path p₁ … pₙ): pₙ = t, then for i = n − 1 … 1, λᵢ = dᵢ / |pᵢ₊₁ − pᵢ|, pᵢ = (1 − λᵢ)pᵢ₊₁ + λᵢpᵢ. */
+function forwardReachingChain(problem: IkProblem, L: LectureFabrik): void {
+  const P = L.P, path = L.path, t = problem.goals[0].position, e = 3 * path[path.length - 1];
+  P[e] = t[0]; P[e + 1] = t[1]; P[e + 2] = t[2]; // pₙ = t
+  for (let k = path.length - 1; k > 0; k--) {
+    const c = 3 * path[k], i = 3 * path[k - 1];
+    const r = Math.sqrt((P[i] - P[c]) ** 2 + (P[i + 1] - P[c + 1]) ** 2 + (P[i + 2] - P[c + 2]) ** 2); // |pᵢ₊₁ − pᵢ|
+    const lambda = r > 0 ? L.length[path[k]] / r : 0; // λᵢ = dᵢ / |pᵢ₊₁ − pᵢ|
+    for (let a = 0; a < 3; a++) P[i + a] = (1 - lambda) * P[c + a] + lambda * P[i + a]; // pᵢ = (1 − λᵢ)pᵢ₊₁ + λᵢpᵢ
+  }
+}
+
+/** Backward reaching along one chain: p₁ = b, then for i = 1 … n − 1, λᵢ = dᵢ / |pᵢ₊₁ − pᵢ|, pᵢ₊₁ = (1 − λᵢ)pᵢ + λᵢpᵢ₊₁. */
+function backwardReachingChain(problem: IkProblem, L: LectureFabrik): void {
+  const P = L.P, path = L.path;
+  placeBase(problem.skeleton, P, path[0]); // p₁ = b
+  for (let k = 0; k + 1 < path.length; k++) {
+    const i = 3 * path[k], c = 3 * path[k + 1];
+    const r = Math.sqrt((P[c] - P[i]) ** 2 + (P[c + 1] - P[i + 1]) ** 2 + (P[c + 2] - P[i + 2]) ** 2);
+    const lambda = r > 0 ? L.length[path[k + 1]] / r : 0;
+    for (let a = 0; a < 3; a++) P[c + a] = (1 - lambda) * P[i + a] + lambda * P[c + a]; // pᵢ₊₁ = (1 − λᵢ)pᵢ + λᵢpᵢ₊₁
+  }
+}
+
 /**
- * Forward reaching: each goal's effector on its target, then, children before parents, each point
+ * Forward reaching on a tree (§4.2): each goal's effector on its target, then, children before parents, each point
  * on the line from its child's new place toward its own old place, at their distance (a sub-base: the
  * centroid of what its children ask for).
  */
@@ -254,7 +284,7 @@ function propose(L: LectureFabrik, sk: Skeleton, c: number): void {
   for (let a = 0; a < 3; a++) S[i + a] += (1 - lambda) * P[k + a] + lambda * P[i + a]; // pᵢ' = (1 − λ)pᵢ₊₁' + λpᵢ
 }
 
-/** Backward reaching: the root back on its base, then, parents before children, each point on the line from its parent toward its forward place. */
+/** Backward reaching on a tree: the root back on its base, then, parents before children, each point on the line from its parent toward its forward place. */
 function backwardReaching(problem: IkProblem, L: LectureFabrik): void {
   const sk = problem.skeleton, nJ = sk.jointCount, P = L.P;
   for (let t = 0; t < nJ; t++) {
@@ -333,7 +363,9 @@ function turnHinge(problem: IkProblem, L: LectureFabrik, i: number): void {
   const az = F[f + 2] * A[3 * i] + F[f + 6] * A[3 * i + 1] + F[f + 10] * A[3 * i + 2];
   linkSums(L, i, ax, ay, az, F, f, L.offsetUp);
   let turn = Math.atan2(L.fit[1], L.fit[0]) - sk.q[v];
-  turn -= 2 * Math.PI * Math.round(turn / (2 * Math.PI));
+  if (turn > Math.PI) turn -= 2 * Math.PI;
+  else if (turn < -Math.PI) turn += 2 * Math.PI;
+  if (turn > Math.PI || turn < -Math.PI) turn -= 2 * Math.PI * Math.round(turn / (2 * Math.PI)); // (q itself beyond ±π)
   sk.q[v] = Math.min(Math.max(sk.q[v] + turn, sk.lower[v]), sk.upper[v]);
 }
 
