@@ -4,8 +4,9 @@
  * ids or their prefix before "/" (see ./summary.ts); the first key that matches wins. The long form,
  * with the numbers and how to reproduce them, is in bench/NOTES.md. A cause is printed only when the
  * goal is missed in the run at hand; it was found on the code of src/core 5c83c41b33de and c45bec10a106
- * (the runs of 2026-12-24 before the variants) and, for the lecture variant and the mixed chains,
- * f2d8b72c4916 (2026-12-24 14:35–14:50): re-check it when the solvers change.
+ * (the runs of 2026-12-24 before the variants), for the lecture variant and the mixed chains
+ * f2d8b72c4916 (2026-12-24 14:35–14:50), and for FABRIK and the warm-up (issue 17) d74451ad36cc
+ * (2026-12-24 17:08): re-check it when the solvers change.
  */
 export const KNOWN_CAUSES: Record<string, string> = {
   'lecture-ccd-vs-three/spatial7':
@@ -16,10 +17,14 @@ export const KNOWN_CAUSES: Record<string, string> = {
     'enhanced CCD ends short on 4 of mixed12-3\'s 100 targets (over the 8 chains 99.5 % against DLS\'s 100 %; 2026-12-24 14:42, src/core f2d8b72c4916, with the ccdExtrapolate layer): 3 hit the 100-sweep cap and 1 stalls, 6.6e-3 to 0.18 m away, with 4 to 7 variables on their limits, among them the chain\'s three consecutive prismatic joints; DLS enhanced converges on the same 4 in 5 to 13 steps with other joints on limits. NOTES.md § Mixed chains.',
   'ccd-vs-three/spatial7':
     'spatial7 takes a median 3 look-ahead sweeps (≈ 3 µs each in the run of 2026-12-24) against three.js\'s 6 sweeps of ≈ 2.7 µs, so 1/3 of three.js\'s ≈ 17 µs a solve (≈ 5.6 µs) is out of reach of 3 sweeps; plain CCD needed about as many sweeps as three.js and succeeded less often when last measured (95.6 %). NOTES.md § CCD.',
+  'hinge-fabrik-vs-fik/snake100':
+    'the iterations, not their cost: a median 5 FABRIK passes on snake100\'s hinges against FIK\'s 1 with ball joints (3 DoF a joint, an easier problem); a pass of ours takes ≈ 18 µs against FIK\'s ≈ 25 µs. Ours per pass: forward ≈ 7.5 µs (the hinge projection in each joint\'s frame, and the fit\'s moments), backward ≈ 8.6 µs (3.6 of it forward kinematics, 1.2 the atan2s), the extrapolation and gap-sweep layers ≈ 2 µs on average (tried on 44 % and 15 % of the iterations). Measured 2026-12-24 17:08 (load 3): 95.5 µs against FIK 32.5 µs, 2.94×. NOTES.md § Issue 17.',
   'fabrik-vs-fik':
-    'our FABRIK keeps a real joint configuration (3×4 rigid transforms, joint angles in every pass); the CPU profile is flat (forward pass, sums, backward pass, one recomputation of the frames), no single hot spot. FIK moves bare points and never computes joint angles, and on spatial7 and the snakes solves with ball joints (an easier problem). Catching up would need moving bare points and computing the joint angles once (not tried). NOTES.md § FABRIK.',
+    'issue 3\'s older goal for the enhanced variant (no slower than FIK at all): the joint fit costs more than FIK\'s bare points on small planar chains (planar3 ≈ 1.2×, planar10 ≈ 1.1×), and on spatial7 and the snakes FIK solves with ball joints in 1–2 passes against our 5 (issue 17 asks ≤ 2× there: hinge-fabrik-vs-fik). The lecture variant is faster than FIK on planar3 and planar10 (lecture-fabrik-vs-fik). NOTES.md § Issue 17.',
+  'warmup':
+    'after warmUp the remaining slow starts were V8 "wrong map" deoptimisations where solvers read the options object: withDefaults\'s object spread gives its first results one shape (few in-object fields) and later ones another; code optimised on the first kind is thrown away at the first object of the other and re-optimised after hundreds of solves. warmUp makes its options past that point, which covers callers that make theirs after it; options made before it (the page\'s first) still differ. Fix (src/core/ik/registry.ts presetOptions, not changed here): build the copy as one object literal of every key. NOTES.md § Issue 17, warm-up.',
   'dls-stretch':
     'beyond the reach bound the Jacobian methods take shifted Newton steps within a trust region (newtonStretch.ts); on snake1000 7 of 100 unreachable targets are still sliding along a shallow valley at iteration 100 (excess 2e-3 to 1.1e-2 m in the run of 2026-12-24 03:49); with 200 iterations all 100 end stretched. NOTES.md § Stretching.',
   'snake1000-frame/fabrik':
-    'FABRIK: ≈ 0.45 ms a pass on snake1000, spread evenly over the forward pass, the sums, the backward pass and one recomputation of the frames (flat profile, no function above ≈ 12 % of the samples). NOTES.md § Frame budget.',
+    'FABRIK: ≈ 170 µs a plain pass on snake1000 (forward pass with the fit\'s moments ≈ 75, backward pass ≈ 86 of which forward kinematics 35), and about half the iterations try the extrapolation (one more forward kinematics on a second skeleton) and a sixth the gap sweep (a second backward pass): 1.82–1.93 ms for 10 iterations at load 3–13 (2026-12-24). NOTES.md § Issue 17.',
 };
