@@ -324,14 +324,15 @@ function setJointVariables(problem: IkProblem, L: LectureFabrik): void {
 
 /**
  * fit[0], fit[1] ← C = Σ r⊥·d⊥ and S = Σ a·(r × d) over joint i's child points about the unit axis
- * (ax, ay, az): r the link to the child, d its new direction pᶜ − pᵢ. The link r is read from the 3×3
+ * a = fit[2..5): r the link to the child, d its new direction pᶜ − pᵢ. The link r is read from the 3×3
  * rotation F[f..f+11) (column-major, 4 numbers a column) applied to the child's offset in `offsets`
  * (3 per point): joint i's moved frame and its offsets (a ball), or the frame joint i is fixed to and
  * the offsets turned into it (a hinge, whose r is then the link at angle 0). (Children are the active
- * joints whose parent is i and the goals' effectors on i.)
+ * joints whose parent is i and the goals' effectors on i. The axis comes in `fit`, not as arguments: a
+ * number handed to a function the engine does not inline is boxed on the heap, 16 B each.)
  */
-function linkSums(L: LectureFabrik, i: number, ax: number, ay: number, az: number, F: Float64Array, f: number, offsets: Float64Array): void {
-  const P = L.P;
+function linkSums(L: LectureFabrik, i: number, F: Float64Array, f: number, offsets: Float64Array): void {
+  const P = L.P, ax = L.fit[2], ay = L.fit[3], az = L.fit[4];
   let C = 0, S = 0;
   for (let k = L.childStart[i]; k < L.childStart[i + 1]; k++) {
     const c = L.children[k];
@@ -361,7 +362,8 @@ function turnHinge(problem: IkProblem, L: LectureFabrik, i: number): void {
   const ax = F[f] * A[3 * i] + F[f + 4] * A[3 * i + 1] + F[f + 8] * A[3 * i + 2];
   const ay = F[f + 1] * A[3 * i] + F[f + 5] * A[3 * i + 1] + F[f + 9] * A[3 * i + 2];
   const az = F[f + 2] * A[3 * i] + F[f + 6] * A[3 * i + 1] + F[f + 10] * A[3 * i + 2];
-  linkSums(L, i, ax, ay, az, F, f, L.offsetUp);
+  L.fit[2] = ax; L.fit[3] = ay; L.fit[4] = az;
+  linkSums(L, i, F, f, L.offsetUp);
   let turn = Math.atan2(L.fit[1], L.fit[0]) - sk.q[v];
   if (turn > Math.PI) turn -= 2 * Math.PI;
   else if (turn < -Math.PI) turn += 2 * Math.PI;
@@ -383,7 +385,8 @@ function turnBall(problem: IkProblem, L: LectureFabrik, i: number): void {
   const nn = Math.sqrt(nx * nx + ny * ny + nz * nz);
   if (!(nn > 1e-14)) return;
   const ax = nx / nn, ay = ny / nn, az = nz / nn;
-  linkSums(L, i, ax, ay, az, F, f, offset);
+  L.fit[2] = ax; L.fit[3] = ay; L.fit[4] = az;
+  linkSums(L, i, F, f, offset);
   const angle = Math.atan2(L.fit[1], L.fit[0]);
   const q = sk.q, r0x = q[v], r0y = q[v + 1], r0z = q[v + 2];
   // the world turn as a local increment δ = angle·(Lᵀn̂), R ← R·exp([δ]×)
