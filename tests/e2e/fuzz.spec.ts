@@ -43,6 +43,20 @@ async function answers(page: Page, ms: number, leave: () => Promise<void> = asyn
   return false;
 }
 
+/** Whether the tab shows no committed document: its DevTools target's URL is empty (a navigation in flight). */
+async function navigationPending(page: Page): Promise<boolean> {
+  const browser = page.context().browser();
+  if (!browser) return false;
+  const cdp = await browser.newBrowserCDPSession();
+  try {
+    const { targetInfos } = await cdp.send('Target.getTargets');
+    const pages = targetInfos.filter((t) => t.type === 'page');
+    return pages.some((t) => t.url === '');
+  } finally {
+    await cdp.detach();
+  }
+}
+
 test.describe.configure({ mode: 'parallel' });
 
 /** Same document, whatever the query or hash (the playground keeps its state in the query). */
@@ -108,7 +122,18 @@ for (const path of PAGES) {
       const action = act().then(() => 'done' as const, (e: unknown) => e);
       const outcome = await Promise.race([action, sleep(20_000).then(() => 'hung' as const)]);
       if (outcome === 'hung') {
-        expect(await answers(page, 30_000), `the page answers after action ${actions} (k = ${k.toFixed(3)}) hung`).toBe(true);
+        let ok = await answers(page, 30_000);
+        if (!ok && await navigationPending(page)) {
+          // Chromium 150 under load: a link clicked by an earlier action left the tab with no committed
+          // document (its target's URL is ''), the old page gone and the new one never requested, for
+          // minutes; another navigation ends it (seen on the-jacobian.html, seed 1008, about one run in
+          // two, after a click that landed while the pager's link was navigating). A page whose own
+          // script hangs keeps its URL, so that is still caught
+          test.info().annotations.push({ type: 'note', description: `action ${actions}: a navigation never committed; navigated again` });
+          await page.goto(url).catch(async () => { await page.waitForLoadState(); await page.goto(url); });
+          ok = await answers(page, 30_000);
+        }
+        expect(ok, `the page answers after action ${actions} (k = ${k.toFixed(3)}) hung`).toBe(true);
         hung++;
       } else if (outcome !== 'done') {
         // navigation during an action is fine; anything else is a failure

@@ -302,11 +302,15 @@ test.describe('around the lessons', () => {
         // the solve starts on the next frame ("ready" until then; under load that can take a second)
         // and runs to a final status
         await expect.poll(async () => ['ready', 'iterating'].includes((await shown()).status), { timeout: 60_000 }).toBe(false);
-        // a multi-goal chain may still refine after its status settles: wait until the pose holds still
+        // a multi-goal chain may still refine after its status settles: the lecture's DLS on the
+        // humanoid, 'stalled', creeps on by about 6e-4 rad a second (one iteration a frame) for
+        // minutes, since live IK has no iteration cap: wait until the pose moves by less than 1e-3 rad
+        // in 600 ms (the tolerance of the comparison below)
         await expect.poll(async () => {
-          const a = (await shown()).q.join();
+          const a = (await shown()).q;
           await page.waitForTimeout(600);
-          return (await shown()).q.join() === a;
+          const b = (await shown()).q;
+          return a.length === b.length && a.every((x, i) => Math.abs(x - b[i]) < 1e-3);
         }, { timeout: 60_000 }).toBe(true);
       }
       await page.waitForTimeout(700); // the widget reports its state a moment after each change
