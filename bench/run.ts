@@ -242,6 +242,13 @@ function checkTargetsCopy(): string | null {
 
 async function main(): Promise<void> {
   const argv = process.argv.slice(2);
+  // --only live: live IK's goals, driving the built page in Chromium (bench/live.ts, its own options; not part of a full run)
+  const only = argv.indexOf('--only');
+  if (only >= 0 && argv[only + 1] === 'live') {
+    const { runLive } = await import('./live');
+    await runLive(argv.filter((_, i) => i !== only && i !== only + 1));
+    return;
+  }
   const saved = argv.indexOf('--report');
   if (saved >= 0) {
     // re-render the tables and goals of a saved run (after changing the report or the causes), no measuring
