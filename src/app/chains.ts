@@ -5,7 +5,7 @@
 import { parseChain, ChainError } from '../core/chain/validate';
 import type { ChainDescription } from '../core/chain/types';
 
-export interface Preset { name: string; label: string }
+interface Preset { name: string; label: string }
 
 /** Every preset, in menu order (the files of ../shared/chains). */
 export const PRESETS: readonly Preset[] = [
@@ -23,7 +23,7 @@ export const PRESETS: readonly Preset[] = [
   { name: 'snake1000', label: 'Snake, 1000 joints' },
 ];
 
-export const PRESET_NAMES: readonly string[] = PRESETS.map((p) => p.name);
+const PRESET_NAMES: readonly string[] = PRESETS.map((p) => p.name);
 
 /** The playground draws and solves at most this many joints (the core validates up to 20 000). */
 export const MAX_PLAYGROUND_JOINTS = 5000;

@@ -33,9 +33,9 @@ import type { RunStatus } from './types';
 /** Most iterations a run records (Step and Play); past it, a new run must be started. */
 export const MAX_RECORDED = 5000;
 /** Points kept for live mode's error curve and trail. */
-export const LIVE_CAPACITY = 512;
+const LIVE_CAPACITY = 512;
 
-export interface StepResult { ok: boolean; message?: string }
+interface StepResult { ok: boolean; message?: string }
 
 export class IkSession {
   readonly skeleton: Skeleton;

@@ -33,7 +33,7 @@ import { num } from '../ui/format';
 
 export type { ChainWidgetConfig, PanelName, PlaygroundState } from './types';
 
-export interface ChainWidget {
+interface ChainWidget {
   /** Stops the widget and removes what it added to `el`. */
   destroy(): void;
   /** The widget's state, as window.playground.state() in the playground. */

@@ -30,7 +30,7 @@ import { LAYERS, OPTIONS, SOLVER_INFO, VARIANTS, checkOption, layerOn, mapLegacy
 import { MAX_TARGET_COORDINATE } from '../core/ik/goals';
 
 /** A request problem: reported as {"error"} with exit code 2. */
-export class InputError extends Error {
+class InputError extends Error {
   override readonly name = 'InputError';
 }
 
@@ -44,7 +44,7 @@ function asObject(value: unknown, what: string): Json {
 }
 
 /** Reads the `chain` field: an object, `{"urdf": "<text>"}`, a path to a chain or .urdf file, or a preset name. */
-export function loadChainField(value: unknown): Skeleton {
+function loadChainField(value: unknown): Skeleton {
   if (value === undefined) throw new InputError('missing field "chain" (a chain object, {"urdf": "<URDF text>"}, a path to a chain or .urdf file, or a preset name)');
   let source: string | undefined;
   let input: unknown = value;
@@ -78,7 +78,7 @@ function urdfChain(text: unknown, where: string): unknown {
 }
 
 /** `convert`: {"urdf": "<text>"} → {"chain": kinematics-chain/1, "notes"?: [...]}. */
-export function convertCommand(req: Json): Json {
+function convertCommand(req: Json): Json {
   if (req.urdf === undefined) throw new InputError('missing field "urdf" (the text of a URDF file)');
   if (typeof req.urdf !== 'string') throw new InputError('field "urdf" must be the text of a URDF file (a string)');
   try {
@@ -114,13 +114,13 @@ function effectorResult(sk: Skeleton): Json {
   return out;
 }
 
-export function fkCommand(req: Json): Json {
+function fkCommand(req: Json): Json {
   const sk = loadChainField(req.chain);
   const qs = readConfigurations(req.q, sk);
   return { results: qs.map((q) => { sk.setQ(q); return { effectors: effectorResult(sk) }; }) };
 }
 
-export function jacobianCommand(req: Json): Json {
+function jacobianCommand(req: Json): Json {
   const sk = loadChainField(req.chain);
   const rows = req.rows === undefined ? 3 : req.rows;
   if (rows !== 3 && rows !== 6) throw new InputError(`field "rows" must be 3 (position) or 6 (position then orientation), got ${JSON.stringify(rows)}`);
@@ -143,7 +143,7 @@ export function jacobianCommand(req: Json): Json {
   };
 }
 
-export function suvatCommand(req: Json): Json {
+function suvatCommand(req: Json): Json {
   const known = asObject(req.known, 'field "known"');
   try {
     const result = solveSuvat(known as Record<string, number>);
@@ -160,7 +160,7 @@ export function suvatCommand(req: Json): Json {
  * are mapped (registry.ts mapLegacyOptions: `dampingMode`). A layer that needs another one (FABRIK's
  * extrapolation needs the joint fit) must not be set on without it.
  */
-export function readOptions(value: unknown, solver: SolverName): Partial<SolverOptions> {
+function readOptions(value: unknown, solver: SolverName): Partial<SolverOptions> {
   if (value === undefined) return {};
   const given = asObject(value, 'field "options"');
   const allowed = new Set<string>(optionKeysOf(solver));
@@ -210,7 +210,7 @@ function readGoal(value: unknown, where: string): GoalInput {
   return { position, rotation, effector: t.effector as string | undefined };
 }
 
-export function ikCommand(req: Json): Json {
+function ikCommand(req: Json): Json {
   const sk = loadChainField(req.chain);
   const solverName = req.solver;
   if (typeof solverName !== 'string' || !(SOLVER_NAMES as readonly string[]).includes(solverName)) {
@@ -270,7 +270,7 @@ export function ikCommand(req: Json): Json {
   return { results };
 }
 
-export const COMMANDS: Record<string, (req: Json) => Json> = {
+const COMMANDS: Record<string, (req: Json) => Json> = {
   fk: fkCommand,
   jacobian: jacobianCommand,
   suvat: suvatCommand,

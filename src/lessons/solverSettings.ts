@@ -11,7 +11,7 @@ import type { SolverName, SolverOptions } from '../core/ik/types';
 import { parseNumberWithPi } from './build/attributes';
 
 /** The kind of setting an option is written as (see widgetTypes.ts SettingKind). */
-export type OptionSettingKind = 'bool' | 'number' | `enum:${string}`;
+type OptionSettingKind = 'bool' | 'number' | `enum:${string}`;
 
 function settingKindOf(spec: OptionSpec): OptionSettingKind {
   if (spec.type === 'boolean') return 'bool';

@@ -18,7 +18,7 @@ import { SOLVER_OPTION_SETTINGS } from './solverSettings';
 
 export type SettingKind = 'number' | 'numbers' | 'string' | 'list' | 'bool' | 'chain' | 'solver' | 'solvers' | `enum:${string}`;
 
-export interface WidgetSpec {
+interface WidgetSpec {
   /** a short name, used as the widget's accessible label ("Kinematic-equations solver") */
   label: string;
   /** one line for the teacher's reference (lessons/README.md lists these) */

@@ -10,7 +10,7 @@ export function num(x: number, digits = 3): string {
   const a = Math.abs(x);
   let s: string;
   if (a === 0) s = '0';
-  else if (a < 1e-4 || a >= 1e6) s = x.toExponential(Math.max(0, digits - 1)).replace('e', '×10^').replace(/\^\+?(-?)(\d+)/, (_m, sg, d) => `${sg ? '⁻' : ''}${supDigits(d)}`).replace('×10', '×10');
+  else if (a < 1e-4 || a >= 1e6) s = x.toExponential(Math.max(0, digits - 1)).replace('e', '×10^').replace(/\^\+?(-?)(\d+)/, (_m, sg, d) => `${sg ? '⁻' : ''}${supDigits(d)}`);
   else s = x.toFixed(Math.max(0, digits - 1 - Math.floor(Math.log10(a))));
   return s.replace(/^-/, MINUS);
 }

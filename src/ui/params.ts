@@ -7,12 +7,12 @@
  * and the controller alike. Values are in the core's units (radians, metres).
  */
 import {
-  OPTIONS, SOLVER_INFO, checkOption, mapLegacyOptions, presetOptions,
+  OPTIONS, SOLVER_INFO, checkOption, mapLegacyOptions,
   type LayerKey, type OptionKey, type OptionSpec,
 } from '../core/ik/registry';
-import type { SolverName, SolverOptions, Variant } from '../core/ik/types';
+import type { SolverName, SolverOptions } from '../core/ik/types';
 
-export type ParamKey = OptionKey | 'iterationsPerFrame';
+type ParamKey = OptionKey | 'iterationsPerFrame';
 
 export const ITERATIONS_PER_FRAME_DEFAULT = 1000;
 
@@ -32,7 +32,7 @@ export const PAGE_OPTION_KEYS: readonly string[] = ['iterationsPerFrame', 'dampi
 const KEPT_FIELD_LABELS: Partial<Record<ParamKey, string>> = { maxStep: 'Max angle per iteration' };
 
 /** The spec of an option the page knows, or undefined. */
-export function specOf(key: string): OptionSpec | undefined {
+function specOf(key: string): OptionSpec | undefined {
   if (key === 'iterationsPerFrame') return ITERATIONS_PER_FRAME;
   return (OPTIONS as Record<string, OptionSpec>)[key];
 }
@@ -64,7 +64,7 @@ export function paramsFor(solver: SolverName, mode: string): OptionSpec[] {
 /** Checks one value (core units) against its spec: the registry's checkOption and its messages. */
 export const checkParam = checkOption;
 
-export type PageOptions = Partial<SolverOptions> & { iterationsPerFrame?: number };
+type PageOptions = Partial<SolverOptions> & { iterationsPerFrame?: number };
 
 /**
  * Validates a set of user options (a script's, a link's, a widget's); returns the good ones and a
@@ -96,11 +96,6 @@ export function checkOptions(input: Record<string, unknown>): { options: PageOpt
     else messages.push(key === 'variant' ? `${r.message} The lecture variant is used.` : r.message);
   }
   return { options: options as PageOptions, messages };
-}
-
-/** The registry's preset of a variant: the value of every option there. */
-export function presetValue(variant: Variant, key: OptionKey): unknown {
-  return (presetOptions(variant) as unknown as Record<string, unknown>)[key];
 }
 
 /** Display value of a parameter (degrees for angles; a value in radians or metres, per joint variable, stays as it is). */

@@ -140,7 +140,7 @@ export class RacePanel {
   }
 }
 
-export const SHORTCUTS: [string, string][] = [
+const SHORTCUTS: [string, string][] = [
   ['Space', 'Play / Pause'],
   ['→', 'Step (one iteration)'],
   ['.', 'Sub-step (one CCD joint)'],

@@ -61,19 +61,14 @@ export function storeChain(chain: ChainDescription): string | null {
   return save(rest);
 }
 
-export function removeStoredChain(name: string): void {
-  const { chains } = loadStoredChains();
-  save(chains.filter((c) => c.name !== name));
-}
-
 // ---------------------------------------------------------------------------------------------
 // The chain editor's unapplied text (a draft), so that a reload or a closed tab loses no typing.
 
 const DRAFT_KEY = 'kinematics-playground/editor-draft/v1';
 /** A draft longer than this is not kept (it would crowd out the saved chains). */
-export const MAX_DRAFT_LENGTH = 1_000_000;
+const MAX_DRAFT_LENGTH = 1_000_000;
 
-export interface EditorDraft {
+interface EditorDraft {
   /** the chain shown when the draft was typed (chainId, e.g. "planar3" or "imported:arm") */
   chain: string;
   text: string;

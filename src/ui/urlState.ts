@@ -58,9 +58,9 @@ export const LINK_VERSION = 1;
 /** Largest |coordinate| a link may carry, metres (and radians for q). */
 export const MAX_COORDINATE = 1000;
 /** Largest iteration a link may ask to replay. */
-export const MAX_LINK_ITERATION = 5000;
+const MAX_LINK_ITERATION = 5000;
 /** Largest encoded chain a link carries, characters. */
-export const MAX_CHAIN_PARAM = 200_000;
+const MAX_CHAIN_PARAM = 200_000;
 
 const NUMBER = /^[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$/i;
 
@@ -316,7 +316,7 @@ export async function packChain(chain: ChainDescription): Promise<string> {
   return `j${toBase64Url(bytes)}`;
 }
 
-export async function unpackChain(s: string): Promise<string> {
+async function unpackChain(s: string): Promise<string> {
   const kind = s[0], body = fromBase64Url(s.slice(1));
   if (kind === 'z') return new TextDecoder().decode(await pipe(body, new DecompressionStream('deflate-raw')));
   if (kind === 'j') return new TextDecoder().decode(body);

@@ -19,7 +19,7 @@ import * as THREE from 'three';
 import type { Skeleton } from '../core/chain/skeleton';
 import type { JointType } from '../core/chain/types';
 import type { Palette } from './palette';
-import { copyFrame, hideInstance, mulAffine, writePoint, writeSegmentBetween } from './matrices';
+import { hideInstance, mulAffine, writePoint, writeSegmentBetween } from './matrices';
 import { lit, line, withInstanceColor } from './materials';
 
 type FrameKind = 'joint' | 'link';
@@ -90,7 +90,7 @@ function accentOf(accent: number, hue: number): number {
 }
 
 /** Characteristic sizes of a chain, from its description (metres). */
-export function chainScale(sk: Skeleton): { reach: number; unit: number } {
+function chainScale(sk: Skeleton): { reach: number; unit: number } {
   let reach = 0;
   for (let k = 0; k < sk.effectorCount; k++) reach = Math.max(reach, sk.reachUpperBound(k));
   const lengths: number[] = [];
@@ -265,10 +265,4 @@ export class ChainMeshes {
     for (const d of this.disposables) d.dispose();
     this.group.clear();
   }
-}
-
-/** Copies a core frame into an Object3D's matrix (matrixAutoUpdate must be false). */
-export function setObjectFrame(obj: THREE.Object3D, f: Float64Array, o: number): void {
-  copyFrame(obj.matrix.elements as unknown as Float32Array, 0, f, o);
-  obj.matrixWorldNeedsUpdate = true;
 }

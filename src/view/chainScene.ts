@@ -40,7 +40,7 @@ export interface LaneInput {
   selected: number;
 }
 
-export interface SceneLabel { text: string; position: THREE.Vector3; visible: boolean; kind: string }
+interface SceneLabel { text: string; position: THREE.Vector3; visible: boolean; kind: string }
 
 /** A round grid size: 1, 2 or 5 × 10ⁿ. */
 function nice(x: number): number {

@@ -40,12 +40,6 @@ export function line(color: number, opacity = 1): THREE.LineBasicMaterial {
   return cached(`line ${color} ${opacity}`, () => new THREE.LineBasicMaterial({ color, transparent: true, opacity }));
 }
 
-/** Whether a material is one of the shared ones (owners skip disposing it). */
-export function isShared(m: THREE.Material): boolean {
-  for (const v of cache.values()) if (v === m) return true;
-  return false;
-}
-
 /** Gives an InstancedMesh a per-instance colour attribute (white), so it shares the instanced program. */
 export function withInstanceColor<T extends THREE.InstancedMesh>(mesh: T): T {
   const white = new THREE.Color(1, 1, 1);

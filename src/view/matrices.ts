@@ -17,11 +17,6 @@ export function mulAffine(out: Float32Array, o: number, a: Float64Array, ao: num
   }
 }
 
-/** Copies a core frame into an instance slot. */
-export function copyFrame(out: Float32Array, o: number, f: Float64Array, fo: number): void {
-  for (let k = 0; k < 16; k++) out[o + k] = f[fo + k];
-}
-
 /** A zero-scale matrix (hides one instance). */
 export function hideInstance(out: Float32Array, o: number): void {
   out.fill(0, o, o + 16);

@@ -191,7 +191,7 @@ export class CcdOverlay {
 }
 
 /** Writes into a 4×4 (column-major) a rotation taking +Z to unit a = (a[0], a[1], a[2]), uniformly scaled by s. */
-export function basisFromZ(m: number[] | Float32Array, a: ArrayLike<number>, s: number): void {
+function basisFromZ(m: number[] | Float32Array, a: ArrayLike<number>, s: number): void {
   const ax = a[0], ay = a[1], az = a[2];
   const hz = 0;
   let hx = 1, hy = 0;

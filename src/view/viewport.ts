@@ -12,14 +12,14 @@ import type { Surface } from './surface';
 import { ChainScene } from './chainScene';
 import type { Palette } from './palette';
 
-export type ViewKind = '3d' | 'top';
+type ViewKind = '3d' | 'top';
 /** The gizmo on the selected target: none, arrows and planes to move it, rings to turn it (pose goals). */
 export type GizmoMode = 'off' | 'translate' | 'rotate';
 export type DragPhase = 'start' | 'move' | 'end';
 
 export interface CameraState { view: ViewKind; position: [number, number, number]; target: [number, number, number]; zoom: number }
 
-export interface ViewportCallbacks {
+interface ViewportCallbacks {
   /** a target is being dragged to (x, y, z) (phase: 'start' | 'move' | 'end') */
   onDrag?: (goal: number, x: number, y: number, z: number, phase: DragPhase) => void;
   /** the rotation gizmo turned target `goal` to R (row-major 3×3, world frame) */
@@ -36,7 +36,7 @@ export interface ViewportCallbacks {
   invalidate: () => void;
 }
 
-export interface LaneRect { x: number; y: number; width: number; height: number }
+interface LaneRect { x: number; y: number; width: number; height: number }
 
 /** Screen radius within which a pointer grabs a target, CSS pixels (finger-sized). */
 const GRAB_RADIUS = 26;
@@ -572,7 +572,7 @@ function snap(vx: number, vy: number, step: number): [number, number] {
 }
 
 /** 1, 2 or 5 × 10ⁿ, at most x. */
-export function niceStep(x: number): number {
+function niceStep(x: number): number {
   const p = Math.pow(10, Math.floor(Math.log10(x)));
   const f = x / p;
   return (f >= 5 ? 5 : f >= 2 ? 2 : 1) * p;

@@ -20,9 +20,6 @@
  */
 import { JointKind, type Skeleton } from './skeleton';
 
-/** Number of Jacobian rows for `count` effectors. */
-export function jacobianRows(count: number, rows: 3 | 6): number { return count * rows; }
-
 /**
  * Analytic Jacobian at the skeleton's current frames (call skeleton.forward() first).
  * `effectors` are effector indices; `out` must hold effectors.length·rows·dof numbers.

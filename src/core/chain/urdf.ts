@@ -31,7 +31,7 @@ export class UrdfError extends Error {
   }
 }
 
-export interface UrdfConversion {
+interface UrdfConversion {
   chain: ChainDescription;
   /** what the conversion changed or left out that a user should know */
   notes: string[];

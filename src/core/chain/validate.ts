@@ -97,7 +97,7 @@ export class ChainError extends Error {
   }
 }
 
-export type ChainValidation = { ok: true; chain: ChainDescription } | { ok: false; errors: ChainError[] };
+type ChainValidation = { ok: true; chain: ChainDescription } | { ok: false; errors: ChainError[] };
 
 /**
  * Parse and validate a chain. `input` is JSON text (a string) or an already-parsed value.

@@ -74,7 +74,7 @@ export function closest(word: string, candidates: readonly string[]): string | u
 }
 
 /** Levenshtein distance, giving up (returning limit + 1) once it must exceed `limit`. */
-export function editDistance(a: string, b: string, limit: number): number {
+function editDistance(a: string, b: string, limit: number): number {
   if (a === b) return 0;
   let prev = new Array<number>(b.length + 1);
   let cur = new Array<number>(b.length + 1);

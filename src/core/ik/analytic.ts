@@ -68,9 +68,9 @@ export function workspaceAnnulus(l1: number, l2: number): { inner: number; outer
 /** Joint angles of the planar two-link arm, radians, in the FK convention of the "Two joint chain" slide. */
 export interface TwoLinkAngles { theta1: number; theta2: number }
 
-export type ReachClamp = 'outside' | 'inside' | null;
+type ReachClamp = 'outside' | 'inside' | null;
 
-export interface TwoLinkSolution {
+interface TwoLinkSolution {
   /** elbow +1: θ2 ∈ [0, π] */
   elbowPositive: TwoLinkAngles;
   /** elbow −1: θ2 ∈ [−π, 0], the mirror image of elbowPositive in the line from the root to the target */
@@ -98,7 +98,7 @@ export function createTwoLinkSolution(): TwoLinkSolution {
 }
 
 /** The pose of the requested elbow (+1 or −1). */
-export function elbowPose(solution: TwoLinkSolution, elbow: 1 | -1): TwoLinkAngles {
+function elbowPose(solution: TwoLinkSolution, elbow: 1 | -1): TwoLinkAngles {
   return elbow === 1 ? solution.elbowPositive : solution.elbowNegative;
 }
 
@@ -208,9 +208,9 @@ export function slideTheta1(l1: number, l2: number, x: number, y: number, theta2
 
 // ═══════════════════════════════════════ 3D two-bone ═══════════════════════════════════════════
 
-export type Vec3Like = ArrayLike<number>;
+type Vec3Like = ArrayLike<number>;
 
-export interface TwoBoneResult {
+interface TwoBoneResult {
   /** world position of the middle joint (elbow, knee), metres */
   mid: Float64Array;
   /** world position of the end (wrist, ankle): the target when reachable, else the nearest reachable point */
@@ -223,7 +223,7 @@ export interface TwoBoneResult {
   distance: number;
 }
 
-export function createTwoBoneResult(): TwoBoneResult {
+function createTwoBoneResult(): TwoBoneResult {
   return { mid: new Float64Array(3), end: new Float64Array(3), normal: new Float64Array(3), reachable: true, clamped: null, distance: 0 };
 }
 
@@ -309,7 +309,7 @@ export function twoBoneIK(root: Vec3Like, l1: number, l2: number, target: Vec3Li
 
 // ═══════════════════════════════════════ the chain solver ══════════════════════════════════════
 
-export type AnalyticSupport = { ok: true } | { ok: false; reason: string };
+type AnalyticSupport = { ok: true } | { ok: false; reason: string };
 
 /** Chain geometry the solver needs; null with a reason when the chain is not a planar two-link arm. */
 interface TwoLinkChain { first: number; second: number; l1: number; l2: number }
@@ -370,7 +370,7 @@ export function analyticSupport(skeleton: Skeleton, effector = 0): AnalyticSuppo
 }
 
 /** How joint limits (and locked variables) shaped the step. */
-export type AnalyticLimitStatus = 'within' | 'other-elbow' | 'clamped';
+type AnalyticLimitStatus = 'within' | 'other-elbow' | 'clamped';
 
 /** What one analytic step did, for the view and the lessons (plain data; the workspace's record, rewritten every step: copy it with cloneAnalyticDetail to keep it). */
 export interface AnalyticDetail {

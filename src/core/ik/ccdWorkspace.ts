@@ -208,7 +208,7 @@ export function createCcdWorkspace(problem: IkProblem): CcdWorkspace {
 }
 
 /** The list of joint updates of a sweep: tip to root, only joints that move some goal's effector. */
-export function buildUpdates(problem: IkProblem, ws: CcdWorkspace): void {
+function buildUpdates(problem: IkProblem, ws: CcdWorkspace): void {
   const sk = problem.skeleton, nJ = sk.jointCount, locked = problem.locked;
   const joints: number[] = [], variables: number[] = [], kinds: number[] = [], directions: number[] = [];
   const add = (i: number, v: number, kind: Update, direction = 0) => {

@@ -7,7 +7,7 @@
 import { LAYERS, type LayerKey } from './registry';
 import type { StepTrace } from './types';
 
-export interface LayerNote {
+interface LayerNote {
   layer: LayerKey;
   /** the layer's label (registry.ts), e.g. "Line search" */
   label: string;

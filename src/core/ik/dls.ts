@@ -42,7 +42,7 @@ import {
 } from './jacobianCommon';
 import type { IkProblem, Solver, SolverOptions } from './types';
 
-export interface DlsWorkspace extends JacobianWorkspace, ObstacleTaskWorkspace {
+interface DlsWorkspace extends JacobianWorkspace, ObstacleTaskWorkspace {
   /** the λ of the step being tried (raised when a step is rejected) */
   lambdaNow: number;
   /** the λ handed to the lecture's formula (lecture/dls.ts dlsDeltaWith), after the floor */

@@ -267,7 +267,7 @@ function ensureTree(problem: IkProblem, ws: FabrikWorkspace): void {
 }
 
 /** One FABRIK iteration (see the top of the file): forward pass, base put back, backward pass. */
-export function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, options: SolverOptions = DEFAULT_OPTIONS, detail = true): StepTrace {
+function fabrikStep(problem: IkProblem, workspace: FabrikWorkspace, options: SolverOptions = DEFAULT_OPTIONS, detail = true): StepTrace {
   const sk = problem.skeleton, ws = workspace;
   ensureTree(problem, ws);
   const trace = ws.trace;

@@ -20,7 +20,7 @@ export interface GoalInput {
  */
 export const MAX_TARGET_COORDINATE = 1e9;
 
-export function makeGoal(skeleton: Skeleton, input: GoalInput): Goal {
+function makeGoal(skeleton: Skeleton, input: GoalInput): Goal {
   const eff = input.effector ?? 0;
   const effector = typeof eff === 'number' ? eff : skeleton.effectorIndex(eff);
   if (effector < 0 || effector >= skeleton.effectorCount) throw new Error(`unknown effector ${JSON.stringify(eff)}; the chain has ${skeleton.effectorNames.join(', ')}`);

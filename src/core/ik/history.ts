@@ -6,7 +6,7 @@ import type { Skeleton } from '../chain/skeleton';
 import type { StepTrace } from './types';
 import { cloneAnalyticDetail } from './analytic';
 
-export interface HistoryEntry {
+interface HistoryEntry {
   /** joint variables after this iteration (entry 0: the start) */
   q: Float64Array;
   positionError: number;

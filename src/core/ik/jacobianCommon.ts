@@ -137,7 +137,7 @@ export interface JacobianWorkspace {
   readonly cutoffRatio: Float64Array;
 }
 
-export interface JacobianWorkspaceSpec {
+interface JacobianWorkspaceSpec {
   /** whether the method needs the SVD of J (pseudo-inverse, SDLS) */
   svd: boolean;
   /** which scalar the trace carries */
@@ -153,7 +153,7 @@ export interface JacobianWorkspaceSpec {
  * every array here. The SVD methods hand over their own σ. history.ts's copy reads the getter, so
  * recorded traces keep them. Everything else is a plain data field.
  */
-export class JacobianRecord {
+class JacobianRecord {
   declare alpha?: number;
   declare lambda?: number;
   /** √det(J Jᵀ), see setManipulabilityFromGram and setManipulabilityFromSigma */
@@ -187,7 +187,7 @@ export class JacobianRecord {
 }
 
 /** Above this many rows, methods without an SVD of J skip the trace's singular values (they cost O(m³) a step). */
-export const TRACE_SVD_MAX_ROWS = 6;
+const TRACE_SVD_MAX_ROWS = 6;
 
 /** Builds the workspace for `problem` (sizes from its goals and skeleton). Call again when the goals' shape changes. */
 export function createJacobianWorkspace(problem: IkProblem, solver: SolverName, spec: JacobianWorkspaceSpec): JacobianWorkspace {
@@ -284,7 +284,7 @@ function svdWorkspaceFrom(m: number, n: number, take: (length: number) => Float6
  * effectors. Where that bound is infinite (a slide without limits) only the links count; a chain of
  * zero-length links gets L = 1, so L is always finite and positive.
  */
-export function characteristicLength(problem: IkProblem): number {
+function characteristicLength(problem: IkProblem): number {
   const sk = problem.skeleton;
   let L = 0;
   for (const goal of problem.goals) {
@@ -425,7 +425,7 @@ export function zeroColumn(J: Float64Array, rows: number, n: number, v: number):
 }
 
 /** A method's own Δθ from ws.J and ws.e (step 2), written into ws.dq. */
-export type StepDirection<W extends JacobianWorkspace = JacobianWorkspace> = (problem: IkProblem, ws: W, options: SolverOptions) => void;
+type StepDirection<W extends JacobianWorkspace = JacobianWorkspace> = (problem: IkProblem, ws: W, options: SolverOptions) => void;
 
 /**
  * Step 2 for every method: Δθ into ws.dq by the method's own `direction`, except for one position
@@ -537,7 +537,7 @@ function completeTrace(ws: JacobianWorkspace): JacobianStepTrace {
  * min(m, n) of them. (Squaring costs the small σᵢ their relative accuracy below about 1e-8·σ_max:
  * fine for a display, and the methods themselves never use these values.)
  */
-export function gramSpectrum(ws: JacobianWorkspace): void {
+function gramSpectrum(ws: JacobianWorkspace): void {
   const sp = ws.spectrum;
   if (!sp || sp.fresh || !ws.sigma) return;
   sp.fresh = true;

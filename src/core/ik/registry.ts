@@ -24,7 +24,7 @@ export type LayerKey =
 export type OptionKey = keyof SolverOptions;
 type OptionValue = number | string | boolean;
 
-export interface SolverInfo {
+interface SolverInfo {
   name: SolverName;
   /** the full name, as the lecture spells it (menus) */
   label: string;
@@ -39,7 +39,7 @@ export interface SolverInfo {
 }
 
 /** The loop's options, read by every iterative solver through solve(). */
-export const LOOP_OPTIONS: readonly OptionKey[] = ['maxIterations', 'tolerance', 'orientationTolerance', 'stallIterations', 'stallThreshold', 'seed'];
+const LOOP_OPTIONS: readonly OptionKey[] = ['maxIterations', 'tolerance', 'orientationTolerance', 'stallIterations', 'stallThreshold', 'seed'];
 
 const JACOBIAN_LAYERS: readonly LayerKey[] = ['lineSearch', 'newtonStretch', 'saddleEscape', 'limitBlocking', 'limitWrap', 'maxStep', 'clampDistance', 'restarts', 'recovery'];
 
@@ -79,7 +79,7 @@ export const SOLVER_LABELS: Readonly<Record<SolverName, string>> = Object.fromEn
   SOLVER_NAMES_IN_MENU_ORDER.map((s) => [s, SOLVER_INFO[s].label]),
 ) as Record<SolverName, string>;
 
-export interface LayerSpec {
+interface LayerSpec {
   /** the checkbox's accessible name */
   label: string;
   /** one line on what it does */

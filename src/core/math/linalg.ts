@@ -375,7 +375,7 @@ export function luFactor(LU: Float64Array, pivots: Int32Array, A: Float64Array, 
  * Solves A·x = b given `LU` and `pivots` from a successful `luFactor`: x = U⁻¹ L⁻¹ P b.
  * `out` may alias `b`.
  */
-export function luSubstitute(
+function luSubstitute(
   out: Float64Array,
   LU: Float64Array,
   pivots: Int32Array,

@@ -17,14 +17,14 @@
  */
 
 /** Acceleration a(t, x, v), m/s², written into `out` (length n). Must not keep x, v or out. */
-export type AccelerationFn = (t: number, x: Float64Array, v: Float64Array, out: Float64Array) => void;
+type AccelerationFn = (t: number, x: Float64Array, v: Float64Array, out: Float64Array) => void;
 
 export type IntegrationMethod = 'euler' | 'semi-implicit-euler' | 'rk4';
 
 export const INTEGRATION_METHODS: readonly IntegrationMethod[] = ['euler', 'semi-implicit-euler', 'rk4'];
 
 /** Scratch buffers for one state dimension n; make one with `createIntegratorWorkspace(n)`. */
-export interface IntegratorWorkspace {
+interface IntegratorWorkspace {
   readonly n: number;
   /** RK4 slopes: kx = dx/dt (a velocity), kv = dv/dt (an acceleration). Euler uses k1v only. */
   readonly k1x: Float64Array;
@@ -52,7 +52,7 @@ export function createIntegratorWorkspace(n: number): IntegratorWorkspace {
 }
 
 /** One step of any method: advances x and v (in place) from time t to t + dt. */
-export type StepFn = (
+type StepFn = (
   accel: AccelerationFn,
   t: number,
   x: Float64Array,
@@ -67,7 +67,7 @@ export type StepFn = (
  *   v(t + dt) = v + dt·a(t, x, v)
  * On a spring it adds energy every step (the factor 1 + ω²dt²), so the oscillation grows.
  */
-export const eulerStep: StepFn = (accel, t, x, v, dt, ws) => {
+const eulerStep: StepFn = (accel, t, x, v, dt, ws) => {
   const a = ws.k1v;
   accel(t, x, v, a);
   for (let i = 0; i < ws.n; i++) {
@@ -82,7 +82,7 @@ export const eulerStep: StepFn = (accel, t, x, v, dt, ws) => {
  *   x(t + dt) = x + dt·v(t + dt)
  * Still first order, but it conserves a nearby energy, so a spring's energy stays bounded.
  */
-export const semiImplicitEulerStep: StepFn = (accel, t, x, v, dt, ws) => {
+const semiImplicitEulerStep: StepFn = (accel, t, x, v, dt, ws) => {
   const a = ws.k1v;
   accel(t, x, v, a);
   for (let i = 0; i < ws.n; i++) {
@@ -140,7 +140,7 @@ export const rk4Step: StepFn = (accel, t, x, v, dt, ws) => {
   }
 };
 
-export const STEP_FUNCTIONS: Readonly<Record<IntegrationMethod, StepFn>> = {
+const STEP_FUNCTIONS: Readonly<Record<IntegrationMethod, StepFn>> = {
   euler: eulerStep,
   'semi-implicit-euler': semiImplicitEulerStep,
   rk4: rk4Step,
@@ -150,7 +150,7 @@ export const STEP_FUNCTIONS: Readonly<Record<IntegrationMethod, StepFn>> = {
  * Samples of an integration, one per step plus the start (steps + 1 of them). Sample i is at time
  * t[i] = t0 + i·dt; its position is x[i·n … i·n + n) (m) and its velocity v[i·n … i·n + n) (m/s).
  */
-export interface IntegrationSamples {
+interface IntegrationSamples {
   readonly method: IntegrationMethod;
   /** Dimension of the state. */
   readonly n: number;
@@ -228,7 +228,7 @@ export interface ExampleMotion {
 }
 
 /** A number applies to every component (use it in 1D); an array gives one value per component. */
-export type PerComponent = number | ArrayLike<number>;
+type PerComponent = number | ArrayLike<number>;
 
 function component(value: PerComponent, i: number, n: number): number {
   if (typeof value === 'number') return value;
@@ -320,7 +320,7 @@ export function linearDragMotion(g: PerComponent, c: number): ExampleMotion {
 // ---------------------------------------------------------------------------------------------
 
 /** How far an integration drifts from the exact solution, sample by sample. */
-export interface ErrorSeries {
+interface ErrorSeries {
   readonly method: IntegrationMethod;
   readonly dt: number;
   /** Sample times, s. */

@@ -39,7 +39,7 @@ export interface SuvatSolution {
   readonly t: number;
 }
 
-export interface SuvatResult {
+interface SuvatResult {
   /** Every real solution with t ≥ 0, sorted by t (one or two of them). Never empty. */
   readonly solutions: readonly SuvatSolution[];
   /** How the unknowns were found, and anything dropped (e.g. a root with t < 0), for the reader. */
@@ -52,7 +52,7 @@ export interface SuvatResult {
  * - 'under-determined': fewer than three known, or a degenerate case with infinitely many solutions;
  * - 'inconsistent': no real solution with t ≥ 0 (e.g. v² < 0), or given values contradict each other.
  */
-export type SuvatErrorKind = 'invalid-input' | 'under-determined' | 'inconsistent';
+type SuvatErrorKind = 'invalid-input' | 'under-determined' | 'inconsistent';
 
 export class SuvatError extends Error {
   override readonly name = 'SuvatError';
@@ -68,7 +68,7 @@ export class SuvatError extends Error {
 }
 
 /** Tolerance of the consistency check when more than three values are given (relative, per equation). */
-export const SUVAT_CONSISTENCY_TOLERANCE = 1e-9;
+const SUVAT_CONSISTENCY_TOLERANCE = 1e-9;
 
 /**
  * A negative discriminant this small (relative to the size of its terms) is rounding error in a

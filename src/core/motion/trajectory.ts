@@ -16,7 +16,7 @@
 import { quadraticRoots } from './suvat';
 
 /** Standard gravity, m/s². */
-export const STANDARD_GRAVITY = 9.81;
+const STANDARD_GRAVITY = 9.81;
 
 /** Gravity along −z (z is up), m/s². Do not modify. */
 export const GRAVITY_DOWN_Z: Readonly<ArrayLike<number>> = Object.freeze([0, 0, -STANDARD_GRAVITY]);
@@ -89,7 +89,7 @@ export function heightOf(p: ArrayLike<number>, g: ArrayLike<number> = GRAVITY_DO
   return -(p[0] * g[0] + p[1] * g[1] + p[2] * g[2]) / gravityMagnitude(g);
 }
 
-export interface Apex {
+interface Apex {
   /** Time of the highest point, s (0 if the particle is launched level or downwards). */
   readonly t: number;
   /** The highest point, m. */

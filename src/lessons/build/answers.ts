@@ -23,7 +23,7 @@ import { SOLVER_COMPUTATIONS } from './answersSolvers';
 
 export { AnswerError };
 
-export const COMPUTATIONS: Record<string, Computation> = {
+const COMPUTATIONS: Record<string, Computation> = {
   suvat: {
     summary: 'solveSuvat: find=<s|u|v|a|t>, three known values (e.g. u=10 a=-9.81 s=3), pick=first|last|<index> when there are two solutions',
     run: (args) => {

@@ -49,7 +49,7 @@ function runSolver(args: Args, chains: ChainLibrary) {
 }
 
 /** A joint moving less than this in an iteration (radians, or metres for a slide) counts as still. */
-export const STILL = 1e-3;
+const STILL = 1e-3;
 
 /**
  * Steps a solver `iterations` times (no stopping rule: a race's view) and returns the last

@@ -4,12 +4,12 @@
  * Words without "=" are positional (the widget type here); values may be bare, "double-quoted" or
  * 'single-quoted'. Pure string handling: used at build time and in tests.
  */
-export interface ParsedAttributes {
+interface ParsedAttributes {
   positional: string[];
   named: Record<string, string>;
 }
 
-export class AttributeError extends Error {}
+class AttributeError extends Error {}
 
 export function parseAttributes(text: string): ParsedAttributes {
   const positional: string[] = [];

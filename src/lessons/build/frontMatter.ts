@@ -2,7 +2,7 @@
  * A lesson's front matter: the lines between a first line "---" and the next "---", each
  * `key: value` (a value may be "quoted"). Only flat keys: title, order, summary, slides, …
  */
-export interface FrontMatter {
+interface FrontMatter {
   data: Record<string, string>;
   /** the Markdown after the front matter */
   body: string;

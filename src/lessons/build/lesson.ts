@@ -19,7 +19,7 @@ import { SOLVER_NAMES_IN_MENU_ORDER, VARIANTS } from '../../core/ik/registry';
 
 const SOLVER_NAMES: readonly string[] = SOLVER_NAMES_IN_MENU_ORDER;
 
-export interface CompiledWidget { type: string; id: string; config: WidgetConfig; heavy: boolean }
+interface CompiledWidget { type: string; id: string; config: WidgetConfig; heavy: boolean }
 
 export interface CompiledLesson {
   file: string;
@@ -35,7 +35,7 @@ export interface CompiledLesson {
   exercises: ExerciseData[];
 }
 
-export class LessonError extends Error {}
+class LessonError extends Error {}
 
 /** "01-kinematic-equations.md" → "kinematic-equations" (the number only orders the files). */
 export function lessonSlug(file: string): string {

@@ -45,7 +45,7 @@ export class LessonSyntaxError extends Error {
   constructor(readonly line: number, message: string) { super(message); }
 }
 
-export function slugify(text: string): string {
+function slugify(text: string): string {
   return text
     .normalize('NFKD')
     .replace(/[\u0300-\u036f]/g, '')

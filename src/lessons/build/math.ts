@@ -9,7 +9,7 @@
 import katex from 'katex';
 
 /** Macros available in every lesson formula. */
-export const LESSON_MACROS: Record<string, string> = {
+const LESSON_MACROS: Record<string, string> = {
   // a live number, filled in by the enclosing widget (see above)
   // braced, so that KaTeX's spacing around it stays outside the element the runtime rewrites
   '\\live': '{\\htmlData{live=#1}{\\text{@#1@}}}',

@@ -23,9 +23,9 @@ export const CONTENT_SECURITY_POLICY = [
   "form-action 'none'",
 ].join('; ');
 
-export const RUNTIME_ENTRY = '/src/lessons/runtime/main.ts';
-export const SITE_TITLE = 'Kinematics lessons';
-export const LECTURE_CREDIT = 'After the lecture “Physics based animation, Lecture 02 – Kinematics” (G. Leplâtre, Edinburgh Napier University, 2016/17) and its reading list.';
+const RUNTIME_ENTRY = '/src/lessons/runtime/main.ts';
+const SITE_TITLE = 'Kinematics lessons';
+const LECTURE_CREDIT = 'After the lecture “Physics based animation, Lecture 02 – Kinematics” (G. Leplâtre, Edinburgh Napier University, 2016/17) and its reading list.';
 
 function head(title: string, description: string): string {
   return `<!doctype html>

@@ -11,7 +11,7 @@ import { indexPage, lessonPage, teacherPage } from './page';
 export const LESSONS_DIR = 'lessons';
 export const OUTPUT_DIR = 'learn';
 /** The teachers' page (a class plan with the playground), lessons/teacher.md → learn/teacher.html: not a numbered lesson. */
-export const TEACHER_FILE = 'teacher.md';
+const TEACHER_FILE = 'teacher.md';
 
 /** The lesson files, by name (lessons/*.md except README.md and the teachers' page). */
 export function lessonFiles(root: string): string[] {

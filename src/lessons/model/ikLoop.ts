@@ -52,7 +52,7 @@ export const PSEUDO_CODE: Record<LoopSign, readonly string[]> = {
   ],
 };
 
-export interface IkLoopOptions {
+interface IkLoopOptions {
   method: LoopMethod;
   sign: LoopSign;
   /** which rows of the position Jacobian to use (x, y for a chain in the xy plane) */

@@ -31,11 +31,11 @@ export type LabName = 'ccd-angle' | 'transpose-step';
 export const LAB_NAMES: readonly LabName[] = ['ccd-angle', 'transpose-step'];
 
 /** How close counts as the same (radians): the issue's 1e-9. */
-export const LAB_TOLERANCE = 1e-9;
+const LAB_TOLERANCE = 1e-9;
 /** The student's function has this long per call before the worker is stopped (ms). */
 export const LAB_TIME_LIMIT_MS = 1000;
 
-export interface LabSpec {
+interface LabSpec {
   name: LabName;
   /** the function the student's code must declare */
   functionName: 'ccdAngle' | 'transposeStep';
@@ -97,7 +97,7 @@ export class LabCallError extends Error {
   constructor(readonly kind: 'syntax' | 'throw' | 'timeout' | 'missing' | 'stopped', message: string, readonly line?: number) { super(message); }
 }
 
-export type LabCall = (args: unknown[]) => Promise<LabValue>;
+type LabCall = (args: unknown[]) => Promise<LabValue>;
 
 /** The worker's packing of a result (../runtime/sandbox.ts does the same in the worker). */
 export function packValue(v: unknown): LabValue {
@@ -130,7 +130,7 @@ export function describeValue(v: LabValue): string {
 // ─────────────────────────────────────────── grading ───────────────────────────────────────────
 
 /** One graded target, and what happened there (for the message and the drawing). */
-export interface LabCase {
+interface LabCase {
   label: string;
   chain: string;
   /** the start pose (radians) and the target (metres, in the chain's plane, or in space for spatial7) */
@@ -153,7 +153,7 @@ export interface LabResult {
   shown: number;
 }
 
-export type ChainLoader = (name: string) => ChainDescription | Promise<ChainDescription>;
+type ChainLoader = (name: string) => ChainDescription | Promise<ChainDescription>;
 
 const f = (x: number, d = 4) => (Math.abs(x) < 5e-13 ? '0' : Number(x.toFixed(d)).toString().replace('-', '−'));
 const point = (p: ArrayLike<number>) => `(${Array.from(p, (x) => f(x, 3)).join(', ')})`;
@@ -181,7 +181,7 @@ interface CcdTarget { q: number[]; target: [number, number]; label: string }
  * target ahead, one behind (turns of more than 90°), clockwise turns, turns near ±π, a target out of
  * reach, and one at the root (where the root joint's d is zero: no turn).
  */
-export const CCD_LAB_TARGETS: readonly CcdTarget[] = [
+const CCD_LAB_TARGETS: readonly CcdTarget[] = [
   { q: [0, 0, 0], target: [1.2, 1.5], label: 'ahead, from the straight start' },
   { q: [0.3, 0.3, 0.3], target: [-1.0, 1.8], label: 'behind the chain' },
   { q: [0.5, 0.4, 0.8], target: [0.5, -1.5], label: 'below: clockwise turns' },
@@ -189,7 +189,7 @@ export const CCD_LAB_TARGETS: readonly CcdTarget[] = [
   { q: [0.4, 0.2, 0.1], target: [3.5, 1.0], label: 'out of reach' },
   { q: [0.6, 0.9, 0.5], target: [0, 0], label: 'at the root itself' },
 ];
-export const CCD_LAB_SWEEPS = 2;
+const CCD_LAB_SWEEPS = 2;
 
 /**
  * Grades ccdAngle: for each target, CCD_LAB_SWEEPS sweeps of planar3 with the student's function
@@ -261,7 +261,7 @@ interface TransposeCase { chain: string; q: number[]; target: number[]; rows: nu
  * The graded cases of the transpose lab: J 2×2, 2×3, 2×4 (the planar chains, rows x and y) and 3×7
  * (spatial7), and a saddle (the straight planar3 with the target on its own line: JJᵀe = 0, so α = 0).
  */
-export const TRANSPOSE_LAB_CASES: readonly TransposeCase[] = [
+const TRANSPOSE_LAB_CASES: readonly TransposeCase[] = [
   { chain: 'planar2', q: [0.3, 0.6], target: [0.8, 1.2], rows: [0, 1], label: 'the two-link arm, J 2×2' },
   { chain: 'planar3', q: [0.3, 0.3, 0.3], target: [1.2, 1.5], rows: [0, 1], label: 'three links, J 2×3' },
   { chain: 'planar4', q: [0.2, 0.5, -0.4, 0.9], target: [-0.6, 1.7], rows: [0, 1], label: 'four links, J 2×4' },
@@ -270,7 +270,7 @@ export const TRANSPOSE_LAB_CASES: readonly TransposeCase[] = [
 ];
 
 /** J (rows × n) and e = t − p of a case, from the core's FK and analytic Jacobian. */
-export function transposeCaseData(description: ChainDescription, c: { q: number[]; target: number[]; rows: number[] }): { J: Float64Array; e: Float64Array; m: number; n: number; sk: Skeleton } {
+function transposeCaseData(description: ChainDescription, c: { q: number[]; target: number[]; rows: number[] }): { J: Float64Array; e: Float64Array; m: number; n: number; sk: Skeleton } {
   const sk = new Skeleton(description);
   sk.setQ(c.q);
   const n = sk.dof, m = c.rows.length;

@@ -41,7 +41,7 @@ export function errorGrid(sk: Skeleton, target: readonly number[], N: number, ou
   return out;
 }
 
-export type CriticalKind = 'minimum' | 'saddle' | 'maximum';
+type CriticalKind = 'minimum' | 'saddle' | 'maximum';
 export interface CriticalPoint { theta: Vec2; kind: CriticalKind; error: number; what: string }
 
 /** The Hessian of E at θ by central differences of E (the core's FK), h = 1e-4 rad; its eigenvalues. */

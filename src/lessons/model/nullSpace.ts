@@ -20,7 +20,7 @@ import { createSvdWorkspace, pseudoInverseApply, svd, type SvdWorkspace } from '
 import { selectRows } from './inverses';
 
 /** The rows of the position Jacobian a planar chain in the xy plane uses: x and y. */
-export const PLANAR_ROWS = [0, 1];
+const PLANAR_ROWS = [0, 1];
 
 /** The in-plane position Jacobian (2×n, row-major) of the first effector at the skeleton's pose. */
 export function planarJacobian(sk: Skeleton): Float64Array {

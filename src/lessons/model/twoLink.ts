@@ -12,7 +12,7 @@
  */
 import { wrapAngle } from '../../core/ik/analytic';
 
-export type ElbowKey = 'ccw' | 'cw';
+type ElbowKey = 'ccw' | 'cw';
 
 /** The two solutions, as the lessons and the playground's Elbow help call them. */
 export const ELBOW_WORDS: Readonly<Record<ElbowKey, string>> = {

@@ -4,7 +4,7 @@ import { Skeleton } from '../../core/chain/skeleton';
 
 const cache = new Map<string, Promise<ChainDescription>>();
 
-export function chainUrl(name: string): string {
+function chainUrl(name: string): string {
   return new URL(`../chains/${encodeURIComponent(name)}.json`, document.baseURI).href;
 }
 

@@ -5,10 +5,10 @@
  * the page that found it, and replaced by empty progress. If storage is blocked (some private
  * modes), progress lives in memory for the visit and the page says so.
  */
-export const PROGRESS_KEY = 'kinematics-lessons/progress';
+const PROGRESS_KEY = 'kinematics-lessons/progress';
 const VERSION = 1;
 
-export interface ExerciseRecord {
+interface ExerciseRecord {
   correct: boolean;
   /** what the student last checked: a number as typed, or an option key */
   answer: string;
@@ -17,7 +17,7 @@ export interface ExerciseRecord {
 
 interface Stored { version: 1; exercises: Record<string, ExerciseRecord> }
 
-export type LoadOutcome = 'ok' | 'empty' | 'corrupted' | 'unavailable';
+type LoadOutcome = 'ok' | 'empty' | 'corrupted' | 'unavailable';
 
 function isRecord(x: unknown): x is ExerciseRecord {
   if (typeof x !== 'object' || x === null) return false;

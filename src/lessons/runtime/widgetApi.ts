@@ -39,7 +39,3 @@ export function cfgList(config: WidgetConfig, key: string): string[] | undefined
   const v = config[key];
   return Array.isArray(v) && v.every((x) => typeof x === 'string') ? (v as string[]) : undefined;
 }
-export function cfgBool(config: WidgetConfig, key: string, fallback: boolean): boolean {
-  const v = config[key];
-  return typeof v === 'boolean' ? v : fallback;
-}

@@ -59,7 +59,7 @@ function context(figure: HTMLElement, mountEl: HTMLElement, config: WidgetConfig
 }
 
 /** Mounts one widget now (idempotent); resolves to its handle, or null if it failed. */
-export function mountWidget(figure: HTMLElement): Promise<WidgetHandle | null> {
+function mountWidget(figure: HTMLElement): Promise<WidgetHandle | null> {
   const existing = mounted.get(figure);
   if (existing) return existing;
   const type = figure.dataset.widget ?? '';

@@ -8,7 +8,7 @@ import { h, slider, type Slider } from '../runtime/dom';
 import { fmt } from '../runtime/format';
 import { project, type Plane } from './view2d';
 
-export interface JointSliders {
+interface JointSliders {
   root: HTMLElement;
   sliders: Slider[];
   /** shows these joint values on the sliders (without firing onChange) */
@@ -16,7 +16,7 @@ export interface JointSliders {
 }
 
 /** Readable label of variable v: "θ1" for the first revolute joint, "d2", … (with the joint name). */
-export function variableLabel(sk: Skeleton, v: number): string {
+function variableLabel(sk: Skeleton, v: number): string {
   const [joint, name] = sk.variableNames[v].split('.');
   return `${name}${v + 1} (${joint})`;
 }

@@ -18,9 +18,9 @@ import { applySquare, limitCost, limitDescent, nullSpaceProjector, planarJacobia
 import { mulJ } from '../../core/math/linalg';
 
 /** The secondary goal's steps along N(−∇H) (radians per unit of |N∇H|), at most this many, until |N∇H| is below GOAL_DONE. */
-export const GOAL_STEP = 0.1;
-export const GOAL_MAX_STEPS = 600;
-export const GOAL_DONE = 1e-3;
+const GOAL_STEP = 0.1;
+const GOAL_MAX_STEPS = 600;
+const GOAL_DONE = 1e-3;
 
 export const mount: MountWidget = async ({ mount: el, config, setState, setLive, reducedMotion }) => {
   const sk = await loadSkeleton(cfgString(config, 'chain', 'planar3'));

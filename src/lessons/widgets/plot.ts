@@ -17,7 +17,7 @@ export interface Series {
   dots?: boolean;
 }
 
-export interface PlotOptions {
+interface PlotOptions {
   title: string;
   xLabel: string;
   yLabel: string;
@@ -217,7 +217,7 @@ export class LinePlot {
 }
 
 /** The series' value at x by linear interpolation between samples (null outside them). */
-export function valueAt(se: Series, x: number): number | null {
+function valueAt(se: Series, x: number): number | null {
   const n = se.xs.length;
   if (n === 0) return null;
   if (x <= se.xs[0]) return x === se.xs[0] ? se.ys[0] : null;

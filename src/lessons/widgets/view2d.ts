@@ -14,12 +14,7 @@ export function project(plane: Plane, x: number, y: number, z: number): Vec2 {
   return plane === 'xy' ? [x, y] : plane === 'xz' ? [x, z] : [y, z];
 }
 
-/** World position (translation) of a 4×4 column-major frame at offset o. */
-export function framePoint(frames: Float64Array, o: number): [number, number, number] {
-  return [frames[o + 12], frames[o + 13], frames[o + 14]];
-}
-
-export interface View2DOptions {
+interface View2DOptions {
   /** world window: [xmin, xmax] × [ymin, ymax] in the plane's coordinates; fitted to the viewBox's aspect */
   extent: { x0: number; x1: number; y0: number; y1: number };
   width?: number;
@@ -30,7 +25,7 @@ export interface View2DOptions {
   grid?: number;
 }
 
-export interface ChainStyle {
+interface ChainStyle {
   color?: string;
   width?: number;
   opacity?: number;
@@ -248,10 +243,4 @@ export class View2D {
     });
     return { set: (p) => { pos = [p[0], p[1]]; place(); }, el: g };
   }
-}
-
-/** A square world extent around the origin that holds a chain of this reach (with a margin). */
-export function extentForReach(reach: number, margin = 1.1): { x0: number; x1: number; y0: number; y1: number } {
-  const r = reach * margin;
-  return { x0: -r, x1: r, y0: -r, y1: r };
 }

@@ -13,9 +13,9 @@ import { Skeleton } from '../../chain/skeleton';
 import type { IkProblem, StepTrace } from '../types';
 
 /** How many times its own change of q an iteration tries… */
-export const EXTEND = 4;
+const EXTEND = 4;
 /** …when it removed less than this share of the error. */
-export const CRAWL = 0.5;
+const CRAWL = 0.5;
 
 /**
  * The layer's buffers: q at the iteration's start and after it, frames a solver may put back (joint,

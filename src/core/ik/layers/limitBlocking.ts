@@ -13,7 +13,7 @@ export const LIMIT_PASSES = 2;
  * A variable within this distance of a limit (radians or metres) counts as "on" it. Clamping puts a
  * variable exactly on its limit, so this only has to absorb rounding.
  */
-export const LIMIT_TOLERANCE = 1e-9;
+const LIMIT_TOLERANCE = 1e-9;
 
 /**
  * Step 2's limit rule, the "clamping loop" (a simple form of Baerlocher & Boulic's clamping loop,

@@ -187,7 +187,7 @@ const MAX_SHIFTS = 40;
  * IMM-REP-1999-05), from at least 10⁻³ max|H_kk| (a thousandth of H's scale, so a μ of 0 grows).
  * Works on √μ in path.scalars[0].
  */
-export function raiseNewtonDamping(path: NewtonStretch, attempt: number): void {
+function raiseNewtonDamping(path: NewtonStretch, attempt: number): void {
   const floor = Math.sqrt(1e-3 * path.scalars[2]);
   let root = path.scalars[0] < floor ? floor : path.scalars[0];
   for (let k = 0; k < attempt; k++) root *= Math.SQRT2;
@@ -232,7 +232,7 @@ export function retryNewton(_problem: IkProblem, ws: JacobianWorkspace, _options
  * positive definite exactly when every d_k > 0 (Golub & Van Loan, "Matrix Computations", §4.2).
  * Blocked variables (zero columns of J) get f_k = 0 and so x_k = 0.
  */
-export function newtonDirection(problem: IkProblem, ws: JacobianWorkspace): boolean {
+function newtonDirection(problem: IkProblem, ws: JacobianWorkspace): boolean {
   const path = ws.newton as NewtonStretch;
   const { J, e, n } = ws;
   generators(problem, ws);

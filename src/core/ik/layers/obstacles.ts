@@ -33,7 +33,7 @@ import type { IkProblem } from '../types';
  * parent p, the segment from p's moved origin to j's origin; for every effector k, from its parent's
  * moved origin to the effector. Index arrays built once per chain.
  */
-export interface LinkSegments {
+interface LinkSegments {
   readonly count: number;
   /** the joint whose moved frame carries segment s */
   readonly link: Int32Array;
@@ -50,7 +50,7 @@ export function linkSegments(sk: Skeleton): LinkSegments {
 }
 
 /** Writes segment s's endpoints (world, metres) into out[0..6): a (the link's moved origin), then b. */
-export function segmentEnds(sk: Skeleton, segs: LinkSegments, s: number, out: Float64Array): Float64Array {
+function segmentEnds(sk: Skeleton, segs: LinkSegments, s: number, out: Float64Array): Float64Array {
   const a = 16 * segs.link[s];
   out[0] = sk.linkFrame[a + 12]; out[1] = sk.linkFrame[a + 13]; out[2] = sk.linkFrame[a + 14];
   const e = segs.end[s];
@@ -66,7 +66,7 @@ export function segmentEnds(sk: Skeleton, segs: LinkSegments, s: number, out: Fl
  * a × (x − o) for a rotation about a, a for a slide; spherical joints by local angular increments).
  * Columns of joints that do not carry the link are 0.
  */
-export function pointJacobianRow(
+function pointJacobianRow(
   sk: Skeleton, link: number, px: number, py: number, pz: number, nx: number, ny: number, nz: number, out: Float64Array,
 ): Float64Array {
   out.fill(0);
@@ -132,7 +132,7 @@ export function deepestPenetration(problem: IkProblem, segs: LinkSegments, ends:
  * Distance from the point c to the segment [a, b] (ends = a then b); with `closest`, writes the
  * segment's closest point there. x = a + t (b − a), t = clamp(((c − a)·(b − a)) / |b − a|², 0, 1).
  */
-export function segmentPointDistance(ends: Float64Array, cx: number, cy: number, cz: number, closest: Float64Array | null): number {
+function segmentPointDistance(ends: Float64Array, cx: number, cy: number, cz: number, closest: Float64Array | null): number {
   const ax = ends[0], ay = ends[1], az = ends[2];
   const ux = ends[3] - ax, uy = ends[4] - ay, uz = ends[5] - az;
   const uu = ux * ux + uy * uy + uz * uz;
@@ -145,7 +145,7 @@ export function segmentPointDistance(ends: Float64Array, cx: number, cy: number,
 }
 
 /** Obstacles are felt within this distance of a sphere's surface, as a fraction of the chain's reach L. */
-export const OBSTACLE_MARGIN = 0.05;
+const OBSTACLE_MARGIN = 0.05;
 
 /** What DLS's obstacle task reads and writes of its workspace. */
 export interface ObstacleTaskWorkspace extends JacobianWorkspace {

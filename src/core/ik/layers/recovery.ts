@@ -46,19 +46,19 @@ import { RestartPoints } from './restarts';
 /** How many restarts the recovery tries before it gives up (until the target moves). */
 export const RECOVERY_RESTARTS = 100;
 /** Continuation: the largest step of the target, as a fraction of the chain's reach, and in angle (radians). */
-export const CONTINUATION_STEP = 0.05;
-export const CONTINUATION_ANGLE = 0.2;
+const CONTINUATION_STEP = 0.05;
+const CONTINUATION_ANGLE = 0.2;
 /** Null-space motion: the largest change of one joint variable per iteration (radians or metres). */
-export const NULL_SPACE_STEP = 0.05;
+const NULL_SPACE_STEP = 0.05;
 /** The manipulability's gradient is taken by finite differences on chains of at most this many variables. */
-export const MANIPULABILITY_VARIABLES = 32;
+const MANIPULABILITY_VARIABLES = 32;
 /** A stalled pose counts as singular when σmin/σmax of J is below this. */
-export const SINGULAR_RATIO = 1e-2;
+const SINGULAR_RATIO = 1e-2;
 
-export type RecoveryStage = 'continuation' | 'null-space' | 'restart';
+type RecoveryStage = 'continuation' | 'null-space' | 'restart';
 
 /** What the recovery is doing or did, as plain numbers (describeRecovery turns it into a sentence). */
-export interface RecoveryReport {
+interface RecoveryReport {
   /** 'idle': nothing since the target was set; 'searching': the pose shown is where the run stalled */
   state: 'idle' | 'searching' | 'recovered' | 'exhausted';
   /** the search under way, or the one that reached the target */
@@ -87,7 +87,7 @@ export function describeRecovery(r: RecoveryReport): string {
 }
 
 /** Why a run makes no progress (diagnoseStall). */
-export interface StallDiagnosis {
+interface StallDiagnosis {
   reason: 'limits' | 'singular' | 'local-minimum';
   /** variables pressed on a limit that the error's descent direction pushes further out */
   atLimits: number[];

@@ -21,7 +21,7 @@ export interface SaddleScratch { ws: JacobianWorkspace | null; skeleton: Skeleto
  * The Jacobian workspace of `scratch` for `problem`: the one there if it was built for this skeleton
  * and goals of the same effectors and kinds, else a new one (built on the first stall, then reused).
  */
-export function saddleWorkspace(problem: IkProblem, scratch: SaddleScratch, solver: SolverName): JacobianWorkspace {
+function saddleWorkspace(problem: IkProblem, scratch: SaddleScratch, solver: SolverName): JacobianWorkspace {
   const ws = scratch.ws;
   let same = ws !== null && scratch.skeleton === problem.skeleton && ws.goalRows.length === problem.goals.length;
   for (let g = 0; same && g < problem.goals.length; g++) {

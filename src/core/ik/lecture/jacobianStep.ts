@@ -15,7 +15,7 @@ import { beginJacobianStep, merit, type JacobianStepTrace, type JacobianWorkspac
 import { resetLayerTrace, type IkProblem, type SolverOptions } from '../types';
 
 /** A method's Δθ from ws.J and ws.e, into ws.dq. */
-export type LectureDelta = (ws: JacobianWorkspace, options: SolverOptions) => void;
+type LectureDelta = (ws: JacobianWorkspace, options: SolverOptions) => void;
 
 export function lectureJacobianStep(problem: IkProblem, ws: JacobianWorkspace, options: SolverOptions, delta: LectureDelta): JacobianStepTrace {
   const sk = problem.skeleton, trace = ws.trace, dq = ws.dq;

@@ -20,7 +20,7 @@ import type { SolverOptions } from '../types';
  * ratio[0] (a one-element array: V8 boxes a double passed to a function it does not inline); it is
  * raised to 1e-12/σ_max where that is larger (see the top).
  */
-export function pseudoInverseDeltaIn(dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, svdWs: SvdWorkspace, ratio: Float64Array): Float64Array {
+function pseudoInverseDeltaIn(dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, svdWs: SvdWorkspace, ratio: Float64Array): Float64Array {
   svd(J, m, n, svdWs); // J = U Σ Vᵀ
   const sMax = svdWs.r > 0 ? svdWs.sigma[0] : 0;
   if (sMax > 0 && ROUNDING / sMax > ratio[0]) ratio[0] = ROUNDING / sMax;

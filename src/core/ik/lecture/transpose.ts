@@ -16,7 +16,7 @@ import type { JacobianWorkspace } from '../jacobianCommon';
 import type { SolverOptions } from '../types';
 
 /** The α to use: Buss's optimal one, or a fixed one (the solver's options have this shape). */
-export interface StepLength { alphaMode: 'optimal' | 'fixed'; alpha: number }
+interface StepLength { alphaMode: 'optimal' | 'fixed'; alpha: number }
 
 /**
  * Δθ = αJᵀe into `dq` (length n) for the m×n row-major J; `jjte` (length m) receives JJᵀe; α goes into
@@ -24,7 +24,7 @@ export interface StepLength { alphaMode: 'optimal' | 'fixed'; alpha: number }
  * arguments and a return value: V8 boxes a double passed to or returned from a function it does not
  * inline, and a solver's step must allocate nothing.)
  */
-export function transposeDeltaInto(out: { alpha?: number }, dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, jjte: Float64Array, length: StepLength): void {
+function transposeDeltaInto(out: { alpha?: number }, dq: Float64Array, J: Float64Array, e: Float64Array, m: number, n: number, jjte: Float64Array, length: StepLength): void {
   mulJt(dq, J, e, m, n); // Jᵀe
   if (length.alphaMode === 'optimal') {
     mulJ(jjte, J, dq, m, n); // JJᵀe = J(Jᵀe)
