@@ -8,7 +8,7 @@
  * Pure: the build checks them (unknown solver or option → an error at the lesson's line) and the
  * widget runs them.
  */
-import { parseAttributes, parseNumberWithPi } from './build/attributes';
+import { parseAttributes, parseNumberWithPi } from './attributes';
 import { checkOptionsFor, layerName, parseOptionValue } from './solverSettings';
 import { OPTIONS, SOLVER_INFO, SOLVER_NAMES_IN_MENU_ORDER, checkOption, type LayerKey, type OptionKey } from '../core/ik/registry';
 import type { SolverName, SolverOptions } from '../core/ik/types';

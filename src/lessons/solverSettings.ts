@@ -8,7 +8,7 @@
  */
 import { LAYERS, OPTIONS, SOLVER_INFO, checkOption, formatOption, layerOn, optionKeysOf, variantOf, type OptionKey, type OptionSpec } from '../core/ik/registry';
 import type { SolverName, SolverOptions } from '../core/ik/types';
-import { parseNumberWithPi } from './build/attributes';
+import { parseNumberWithPi } from './attributes';
 
 /** The kind of setting an option is written as (see widgetTypes.ts SettingKind). */
 type OptionSettingKind = 'bool' | 'number' | `enum:${string}`;

@@ -10,7 +10,7 @@ import { readFileSync, readdirSync } from 'node:fs';
 import { compileAll, compileTeacher, renderSite } from '../../src/lessons/build/site';
 import { compileLesson, splitExerciseBody } from '../../src/lessons/build/lesson';
 import { chainLibrary } from '../../src/lessons/build/chains';
-import { parseAttributes, parseNumberWithPi, parseNumberList } from '../../src/lessons/build/attributes';
+import { parseAttributes, parseNumberWithPi, parseNumberList } from '../../src/lessons/attributes';
 import { numericAnswerIsRight, parseTypedNumber } from '../../src/lessons/exerciseTypes';
 import { parseProgress } from '../../src/lessons/runtime/progress';
 import { parseRaceEntries, parseRaceVary } from '../../src/lessons/raceEntries';

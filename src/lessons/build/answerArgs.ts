@@ -1,5 +1,5 @@
 /** Reading a computation's key=value arguments (build/answers.ts). */
-import { parseNumberList, parseNumberWithPi } from './attributes';
+import { parseNumberList, parseNumberWithPi } from '../attributes';
 import { AnswerError, type Args } from './answerTypes';
 
 export function num(args: Args, key: string, fallback?: number): number {

@@ -14,7 +14,7 @@ import { JOINT_DOF, JOINT_TYPES, type JointType } from '../../core/chain/types';
 import { analyticJacobian } from '../../core/chain/jacobian';
 import { createSvdWorkspace, manipulability, svd } from '../../core/math/linalg';
 import { slideTheta1, slideTheta2, twoLinkFK, twoLinkIK, workspaceAnnulus } from '../../core/ik/analytic';
-import { parseAttributes } from './attributes';
+import { parseAttributes } from '../attributes';
 import { twoLinkSolutionCount } from '../model/twoLink';
 import { angleOut, num, nums, pick } from './answerArgs';
 import type { ChainLibrary } from './chains';

@@ -8,7 +8,7 @@ import { makeProblem } from '../../core/ik/goals';
 import { solve, withDefaults } from '../../core/ik/solve';
 import { elbowOf } from '../model/twoLink';
 import type { IkProblem, Solver, SolverName, SolverOptions } from '../../core/ik/types';
-import { parseAttributes } from './attributes';
+import { parseAttributes } from '../attributes';
 import type { ChainLibrary } from './chains';
 import { AnswerError, type Args, type Computation } from './answerTypes';
 import { num, nums } from './answerArgs';

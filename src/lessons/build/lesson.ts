@@ -8,7 +8,7 @@ import { containerSettings, createMarkdown, LessonSyntaxError, type ContainerCon
 import { escapeHtml, jsonAttribute } from './html';
 import { WIDGETS, type WidgetConfig, type SettingKind } from '../widgetTypes';
 import type { ExerciseData, ExerciseKind } from '../exerciseTypes';
-import { parseNumberList, parseNumberWithPi } from './attributes';
+import { parseNumberList, parseNumberWithPi } from '../attributes';
 import { computeAnswer } from './answers';
 import type { ChainLibrary } from './chains';
 import { liveNames } from './math';

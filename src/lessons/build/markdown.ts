@@ -15,7 +15,7 @@
 import MarkdownIt from 'markdown-it';
 import type { StateBlock, StateInline, Env } from 'markdown-it';
 import { renderTex } from './math';
-import { parseAttributes } from './attributes';
+import { parseAttributes } from '../attributes';
 
 export interface Heading { level: number; id: string; text: string }
 

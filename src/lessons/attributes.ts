@@ -2,7 +2,8 @@
  * The settings on a lesson's container line, e.g.
  *   ::: widget ccd chain=planar3 target="1.2, 1.5, 0" panels=trace,formula
  * Words without "=" are positional (the widget type here); values may be bare, "double-quoted" or
- * 'single-quoted'. Pure string handling: used at build time and in tests.
+ * 'single-quoted'. Pure string handling, shared by the build (src/lessons/build) and the page: a race
+ * widget's entries are parsed with it in the browser (raceEntries.ts), so it lives outside build/.
  */
 interface ParsedAttributes {
   positional: string[];
