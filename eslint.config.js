@@ -1,6 +1,15 @@
-// Lint: typescript-eslint's recommended rules, plus the layer rule of DESIGN.md: src/core imports
-// nothing from three.js, the DOM or the other layers, so it runs in Node, a worker or the page alike.
+// Lint: typescript-eslint's recommended rules, plus the layer rules of docs/ARCHITECTURE.md
+// ("The layers and their arrows", "The lint rules"). Each layer may import only the layers below it:
+//   core ← view ← ui ← app;   lessons → core, and the app only through its widget entry;
+//   build-time code (src/lessons/build) is imported only by the lessons' vite plugin, tests, bench and scripts.
+// src/core imports nothing from three.js, the DOM or the other layers, so it runs in Node, a worker or the page alike.
 import tseslint from 'typescript-eslint';
+
+/** Build-time code (the lesson compiler) stays out of the page: only build/ itself and the build-time users import it. */
+const noBuild = {
+  group: ['**/build/**'],
+  message: 'Only build-time code imports src/lessons/build (the vite plugin, tests, bench, scripts): the page must not (docs/ARCHITECTURE.md).',
+};
 
 export default tseslint.config(
   { ignores: ['dist/**', 'node_modules/**', 'learn/**', 'test-results/**', 'playwright-report/**', 'bench/results/**'] },
@@ -12,6 +21,14 @@ export default tseslint.config(
     },
   },
   {
+    // Everything outside a build/ folder, except the build-time users, leaves build code alone.
+    files: ['**/*.ts', '**/*.mts', '**/*.js', '**/*.mjs'],
+    ignores: ['src/lessons/build/**', 'src/lessons/vitePlugin.ts', 'tests/**', 'bench/**', 'scripts/**', 'vite.config.ts', 'vitest.config.ts'],
+    rules: {
+      'no-restricted-imports': ['error', { patterns: [noBuild] }],
+    },
+  },
+  {
     files: ['src/core/**/*.ts'],
     languageOptions: {
       globals: {},
@@ -19,7 +36,7 @@ export default tseslint.config(
     rules: {
       'no-restricted-imports': ['error', {
         patterns: [
-          { group: ['three', 'three/*'], message: 'src/core must not import three.js (DESIGN.md: the core has no view).' },
+          { group: ['three', 'three/*'], message: 'src/core must not import three.js (docs/ARCHITECTURE.md: the core has no view).' },
           { group: ['**/view/**', '**/ui/**', '**/app/**', '**/lessons/**'], message: 'src/core must not import the view, UI, app or lesson layers.' },
         ],
       }],
@@ -33,4 +50,31 @@ export default tseslint.config(
       ],
     },
   },
+  {
+    // The view draws the core's state with three.js: it imports only the core, three and itself.
+    files: ['src/view/**/*.ts'],
+    rules: {
+      'no-restricted-imports': ['error', {
+        patterns: [
+          { regex: '^(?!three(/|$)|\\./|\\.\\./core/)', message: 'src/view imports only src/core, three.js and itself (docs/ARCHITECTURE.md).' },
+        ],
+      }],
+    },
+  },
+  {
+    // The lessons reach the playground only through its widget entry (src/app/widget.ts, loaded lazily by
+    // src/lessons/runtime/chainWidget.ts) and the widget's types (src/app/types.ts, type imports only).
+    files: ['src/lessons/**/*.ts'],
+    rules: {
+      '@typescript-eslint/no-restricted-imports': ['error', {
+        patterns: [
+          { group: ['**/app/*', '!**/app/widget', '!**/app/types'], message: 'src/lessons imports the app only through src/app/widget.ts (docs/ARCHITECTURE.md).' },
+          { group: ['**/app/types'], allowTypeImports: true, message: 'src/lessons imports only types from src/app/types.ts (docs/ARCHITECTURE.md).' },
+        ],
+      }],
+    },
+  },
+  // Pending (issue 13): "src/ui imports only the core, the view's palette and types, and itself" cannot hold
+  // until the panels receive a PlaygroundModel interface instead of the Controller: see docs/ARCHITECTURE.md,
+  // "Known exceptions", for the imports that break it today.
 );
