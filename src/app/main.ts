@@ -15,14 +15,11 @@ import { h, icon, iconButton, setButtonLabel, setText } from '../ui/dom';
 import { SceneBox } from '../ui/sceneBox';
 import { Transport } from '../ui/transport';
 import { FormulaPanel } from '../ui/formula';
-import { JacobianPanel } from '../ui/jacobianPanel';
 import { JointsPanel } from '../ui/joints';
 import { ErrorPlot } from '../ui/plot';
-import { TracePanel } from '../ui/trace';
 import { ParamsPanel } from '../ui/paramsPanel';
-import { TargetPanel } from '../ui/targetPanel';
-import { ChainEditor } from '../ui/chainEditor';
-import { RacePanel, SceneOptions, helpDialog } from '../ui/scenePanels';
+import { helpDialog } from '../ui/help';
+import type { ChainEditor } from '../ui/chainEditor';
 import { Announcer } from '../ui/messages';
 import { decodeState, encodeState, type LinkState } from '../ui/urlState';
 import { loadStoredChains } from '../ui/storage';
@@ -115,17 +112,19 @@ async function start(): Promise<void> {
   const stage = h('section', { class: 'kp-stage', 'aria-label': 'Scene and step controls' }, scene.el, transport.el);
 
   // ── panels ──
-  const editor = new ChainEditor(c);
-  const section = (id: string, title: string, body: HTMLElement, open = true) => {
-    const d = h('details', { class: 'kp-panel', id: `panel-${id}`, open }, h('summary', {}, h('h2', { class: 'kp-panel-title' }, title)), h('div', { class: 'kp-panel-body' }, body));
+  // The panels open at the start are built now; those that start closed (and the chain editor and
+  // the race set-up among them) come with the lazy chunk ./lazy.ts, requested after the first frame:
+  // their sections and headings are here from the start, their contents fill in when it arrives.
+  const section = (id: string, title: string, body: HTMLElement | null, open = true) => {
+    const d = h('details', { class: 'kp-panel', id: `panel-${id}`, open }, h('summary', {}, h('h2', { class: 'kp-panel-title' }, title)), h('div', { class: 'kp-panel-body' }, body ?? h('p', { class: 'kp-help kp-panel-loading' }, 'Loading…')));
     return d;
   };
-  const jacobianSection = section('jacobian', 'Jacobian', new JacobianPanel(c).el, false);
-  const editorSection = section('editor', 'Chain editor', editor.el, false);
-  // fill the JSON box as the panel opens: on the summary's click (before it opens, so that no
-  // typing can come first and be replaced), and on toggle (opened by script)
-  editorSection.querySelector('summary')!.addEventListener('click', () => { if (!editorSection.open) editor.fillText(); });
-  editorSection.addEventListener('toggle', () => { if (editorSection.open) editor.fillText(); });
+  const jacobianSection = section('jacobian', 'Jacobian', null, false);
+  const targetSection = section('target', 'Target', null, false);
+  const traceSection = section('trace', 'Trace', null, false);
+  const sceneSection = section('scene', 'Scene', null, false);
+  const raceSection = section('race', 'Race', null, false);
+  const editorSection = section('editor', 'Chain editor', null, false);
   const poseText = h('p', { class: 'kp-pose-text' });
   const panels = h('aside', { class: 'kp-panels', 'aria-label': 'Panels' },
     section('formula', 'Update formula', new FormulaPanel(c).el),
@@ -133,19 +132,46 @@ async function start(): Promise<void> {
     section('plot', 'Error per iteration', new ErrorPlot(c).el),
     jacobianSection,
     section('joints', 'Joints', new JointsPanel(c).el),
-    section('target', 'Target', new TargetPanel(c).el, false),
-    section('trace', 'Trace', new TracePanel(c).el, false),
-    section('scene', 'Scene', new SceneOptions(c).el, false),
-    section('race', 'Race', new RacePanel(c).el, false),
+    targetSection,
+    traceSection,
+    sceneSection,
+    raceSection,
     editorSection,
     section('pose', 'Pose in words', poseText, false));
   const main = h('main', { class: 'kp-main', id: 'main' }, stage, panels);
   // focus the scene without touching the URL's fragment (it carries an imported chain: #cd=…)
   const skip = h('a', { class: 'kp-skip', href: '#scene', onclick: (e: Event) => { e.preventDefault(); scene.el.focus(); } }, 'Skip to the scene');
   app.replaceChildren(skip, header, main, help, announcer.el);
-  // a file dropped anywhere on the page is imported by the chain editor (shown open for it)
-  editor.onReveal = () => { if (!editorSection.open) editorSection.open = true; };
-  installDropZone(app, (files) => void editor.importFiles(files, 'drop'));
+
+  // ── the lazy chunk: closed panels, the chain editor, the race set-up ──
+  let lazyPanels: Promise<ChainEditor> | null = null;
+  /** Loads ./lazy.ts (once) and puts its panels in their sections; resolves with the chain editor. */
+  const loadLazyPanels = (): Promise<ChainEditor> => lazyPanels ??= import('./lazy').then((m) => {
+    const fill = (d: HTMLElement, el: HTMLElement) => d.querySelector('.kp-panel-body')!.replaceChildren(el);
+    fill(jacobianSection, new m.JacobianPanel(c).el);
+    fill(targetSection, new m.TargetPanel(c).el);
+    fill(traceSection, new m.TracePanel(c).el);
+    fill(sceneSection, new m.SceneOptions(c).el);
+    fill(raceSection, new m.RacePanel(c).el);
+    const editor = new m.ChainEditor(c);
+    fill(editorSection, editor.el);
+    editor.onStored = fillChains;
+    // a file dropped anywhere on the page is imported by the chain editor (shown open for it)
+    editor.onReveal = () => { if (!editorSection.open) editorSection.open = true; };
+    // fill the JSON box as the panel opens: on the summary's click (before it opens, so that no
+    // typing can come first and be replaced), and on toggle (opened by script); a panel opened
+    // before the chunk arrived is filled now
+    editorSection.querySelector('summary')!.addEventListener('click', () => { if (!editorSection.open) editor.fillText(); });
+    editorSection.addEventListener('toggle', () => { if (editorSection.open) editor.fillText(); });
+    if (editorSection.open) editor.fillText();
+    return editor;
+  }).catch((e: unknown) => {
+    lazyPanels = null; // a later call tries again
+    const text = `This part of the page could not be loaded (${errorMessage(e)}); reload the page to try again.`;
+    for (const d of [jacobianSection, targetSection, traceSection, sceneSection, raceSection, editorSection]) d.querySelector('.kp-panel-body')!.replaceChildren(h('p', { class: 'kp-field-error', role: 'alert' }, text));
+    throw e;
+  });
+  installDropZone(app, (files) => void loadLazyPanels().then((editor) => editor.importFiles(files, 'drop'), () => c.message('The chain editor could not be loaded, so the file was not imported; reload the page to try again.')));
 
   // ── chain menu (presets, then the user's chains) ──
   let stored = loadStoredChains();
@@ -159,7 +185,6 @@ async function start(): Promise<void> {
     chainSelect.replaceChildren(...groups);
     chainSelect.value = c.chainId;
   };
-  editor.onStored = fillChains;
   chainSelect.addEventListener('change', () => {
     const v = chainSelect.value;
     if (v.startsWith('imported:')) {
@@ -350,7 +375,11 @@ async function start(): Promise<void> {
     else for (const m of messages) c.message(m);
     if (urdfNotes.length) c.message(`Notes on the URDF “${state.urdf?.split('/').pop()?.slice(0, 60)}”:\n${urdfNotes.join('\n')}`, 'info');
     c.flush();
-  });
+  })
+    // the first frame is drawn (c.flush) before the lazy chunk is asked for; `ready` waits for it too,
+    // so that a script finds every panel (and a failed chunk still lets the page be used)
+    .then(afterPaint)
+    .then(() => loadLazyPanels().then(() => {}, () => {}));
 
   // ── window.playground ──
   const api: PlaygroundApi = {
@@ -362,6 +391,8 @@ async function start(): Promise<void> {
       }
       if (next.chain && !next.chainData && !isPreset(next.chain) && !next.chain.startsWith('imported:')) { c.message(`There is no chain preset “${next.chain.slice(0, 60)}”.`); return c.state(); }
       if (next.camera === undefined && (next.chain || next.chainData)) next.camera = null;
+      // a race set up from a script: its panel (in the lazy chunk) is there when load returns
+      if (next.race) await loadLazyPanels().catch(() => {});
       await c.load(next);
       c.flush();
       return c.state();
@@ -388,6 +419,14 @@ async function start(): Promise<void> {
     ready,
   };
   window.playground = api;
+}
+
+/** Resolves once the browser has painted the frame just drawn (the next animation frame; at most 200 ms in a hidden tab, where there is none). */
+function afterPaint(): Promise<void> {
+  return new Promise((resolve) => {
+    requestAnimationFrame(() => setTimeout(resolve, 0));
+    setTimeout(resolve, 200);
+  });
 }
 
 function logo(): SVGSVGElement {

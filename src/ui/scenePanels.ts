@@ -1,6 +1,7 @@
 /**
- * Small panels: what the scene shows (axes, Jacobian arrows, ellipsoid, trail, obstacles, the view),
- * the race set-up, and the keyboard help dialog.
+ * Small panels: what the scene shows (axes, Jacobian arrows, ellipsoid, trail, obstacles, the view)
+ * and the race set-up. Both start closed, so the playground loads them after its first frame
+ * (../app/lazy.ts); the keyboard help dialog is in ./help.ts.
  */
 import type { Controller } from '../app/controller';
 import { SOLVER_LABELS } from '../core/ik/registry';
@@ -138,34 +139,4 @@ export class RacePanel {
       : n > 4 ? (this.both.checked ? 'At most four lanes: choose one or two solvers.' : 'At most four solvers.')
         : 'The lanes share the chain, the target and the camera; the plot shows every error curve.');
   }
-}
-
-const SHORTCUTS: [string, string][] = [
-  ['Space', 'Play / Pause'],
-  ['→', 'Step (one iteration)'],
-  ['.', 'Sub-step (one CCD joint)'],
-  ['←', 'Step back'],
-  ['Home / End', 'First / last recorded iteration'],
-  ['R', 'Reset to the start pose'],
-  ['1 / 2 / 3', 'FK / Live IK / Step-through'],
-  ['T', 'Top view ⇄ 3D view'],
-  ['G', 'Gizmo on the target: off → move (arrows) → turn (rings, pose goals)'],
-  ['P', 'Presenter mode (fullscreen, large type)'],
-  ['L', 'Copy a link to this state'],
-  ['?', 'This help'],
-  ['Tab to the scene, then arrows', 'Move the target (Shift+↑/↓: up/down; Alt: finer; [ ]: next target)'],
-];
-
-export function helpDialog(): HTMLDialogElement {
-  const close = h('button', { type: 'button', class: 'kp-btn', autofocus: true }, h('span', { class: 'kp-btn-label' }, 'Close'));
-  const d = h('dialog', { class: 'kp-help-dialog', 'aria-labelledby': 'kp-help-title' },
-    h('h2', { id: 'kp-help-title' }, 'Keyboard shortcuts'),
-    h('table', { class: 'kp-table kp-shortcuts' },
-      h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Key'), h('th', { scope: 'col' }, 'Action'))),
-      h('tbody', {}, ...SHORTCUTS.map(([k, v]) => h('tr', {}, h('td', {}, h('kbd', {}, k)), h('td', {}, v))))),
-    h('p', { class: 'kp-help' }, 'Shortcuts work when the focus is not in a text field. Esc closes this dialog.'),
-    h('div', { class: 'kp-editor-actions' }, close));
-  close.addEventListener('click', () => d.close());
-  d.addEventListener('click', (e) => { if (e.target === d) d.close(); });
-  return d;
 }

@@ -1,0 +1,101 @@
+/**
+ * Issue 17, a lighter first page: the playground draws its first frame without the lazy chunk
+ * (src/app/lazy.ts: the chain editor, the race set-up and the panels that start closed), asks for
+ * that chunk only after the frame, and the editor, the race and the formula work once it is there,
+ * including for a user or a script that used them before it arrived.
+ */
+import { test, expect, type Page, type Route } from '@playwright/test';
+import { savedShot, state, watch } from './helpers/playground';
+
+/** Holds the lazy chunk's request until `release()`; records the render count when it was asked for. */
+async function holdLazyChunk(page: Page) {
+  let release!: () => void;
+  const released = new Promise<void>((r) => { release = r; });
+  const asked: { url: string; renders: number }[] = [];
+  await page.route(/\/assets\/lazy-[^/]*\.js$/, async (route: Route) => {
+    const renders = await page.evaluate(() => (typeof window.playground === 'undefined' ? -1 : window.playground.stats().renders)).catch(() => -2);
+    asked.push({ url: route.request().url(), renders });
+    await released;
+    await route.continue();
+  });
+  return { asked, release };
+}
+
+test.describe('lazy chunk after the first frame', () => {
+  test('the first frame (scene and formula) is drawn before the lazy chunk is asked for; editor and race work once it arrives', async ({ page }) => {
+    const w = watch(page);
+    const hold = await holdLazyChunk(page);
+    await page.goto('/index.html?chain=planar3&solver=ccd&mode=step');
+    // the chunk is asked for, once, after at least one frame was drawn
+    await expect.poll(() => hold.asked.length).toBe(1);
+    expect(hold.asked[0].renders).toBeGreaterThanOrEqual(1);
+    // while it is held: the scene is drawn, the formula panel shows its formula, the closed panels' headings are there
+    await expect(page.locator('#scene canvas')).toBeVisible();
+    await expect(page.locator('#panel-formula')).toContainText('Next: iteration 1');
+    for (const id of ['jacobian', 'target', 'trace', 'scene', 'race', 'editor']) await expect(page.locator(`#panel-${id} summary h2`)).toBeVisible();
+    await expect(page.locator('#panel-editor textarea')).toHaveCount(0);
+    // a user opens the race and the chain editor before the chunk arrives: no click is lost
+    await page.locator('#panel-race summary').click();
+    await page.locator('#panel-editor summary').click();
+    await expect(page.locator('#panel-race')).toHaveAttribute('open', '');
+    const readyBefore = await page.evaluate(() => Promise.race([window.playground.ready.then(() => 'ready'), new Promise((r) => setTimeout(() => r('waiting'), 300))]));
+    expect(readyBefore).toBe('waiting');
+    hold.release();
+    await page.evaluate(() => window.playground.ready);
+    // the editor, opened before, has the chain's JSON in its box
+    const text = await page.locator('#panel-editor textarea').inputValue();
+    expect(JSON.parse(text).joints.length).toBeGreaterThanOrEqual(3);
+    // the race starts from its panel's button
+    await page.locator('#panel-race').getByRole('button', { name: /^Race 4 solvers$/ }).click();
+    expect((await state(page)).race.map((r) => r.solver)).toEqual(['ccd', 'jacobian-transpose', 'dls', 'fabrik']);
+    await expect(page.locator('#panel-race').getByRole('button', { name: 'End the race' })).toBeVisible();
+    // the formula follows a step
+    await page.evaluate(() => window.playground.load({ race: null }));
+    await page.evaluate(() => window.playground.step());
+    await expect(page.locator('#panel-formula')).toContainText('Iteration 1');
+    await expect(page.locator('#panel-formula')).toContainText('Δθ');
+    expect(w.errors).toEqual([]);
+    expect(hold.asked.length).toBe(1);
+  });
+
+  test('load({race}) called before the lazy chunk arrives waits for it and shows the race in its panel', async ({ page }) => {
+    const w = watch(page);
+    const hold = await holdLazyChunk(page);
+    await page.goto('/index.html?chain=planar4');
+    await expect.poll(() => hold.asked.length).toBe(1);
+    const started = page.evaluate(() => window.playground.load({ race: ['ccd', 'fabrik'], mode: 'step' }));
+    let done = false;
+    void started.then(() => { done = true; });
+    await page.waitForTimeout(300);
+    expect(done).toBe(false);
+    hold.release();
+    const s = await started;
+    expect(s.race.map((r) => r.solver)).toEqual(['ccd', 'fabrik']);
+    await page.locator('#panel-race summary').click();
+    await expect(page.locator('#panel-race').getByRole('button', { name: 'End the race' })).toBeVisible();
+    expect(w.errors).toEqual([]);
+  });
+
+  test('a chunk that cannot load leaves the page usable, with a message in the closed panels', async ({ page }) => {
+    await page.route(/\/assets\/lazy-[^/]*\.js$/, (route) => route.abort());
+    await page.goto('/index.html?chain=planar2&mode=step');
+    await page.evaluate(() => window.playground.ready);
+    const s = await page.evaluate(() => window.playground.step());
+    expect(s.iteration).toBe(1);
+    await page.locator('#panel-race summary').click();
+    await expect(page.locator('#panel-race [role="alert"]')).toContainText('could not be loaded');
+  });
+
+  for (const [w, h] of [[1280, 800], [390, 844]] as const) {
+    test(`screenshot ${w}×${h}: the formula panel after one step`, async ({ page }, testInfo) => {
+      await page.setViewportSize({ width: w, height: h });
+      await page.goto('/index.html?chain=planar3&solver=dls&mode=step');
+      await page.evaluate(() => window.playground.ready);
+      await page.evaluate(() => window.playground.step());
+      const formula = page.locator('#panel-formula');
+      await formula.scrollIntoViewIfNeeded();
+      await expect(formula).toContainText('λ');
+      await savedShot(page, testInfo, `weight-formula-${w}x${h}`);
+    });
+  }
+});
