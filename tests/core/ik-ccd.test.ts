@@ -3,8 +3,6 @@
  * shared targets, unreachable targets, the options (damping, overshoot, locks), sub-steps and partial
  * sweeps, obstacles, the O(n) sweep, and property tests on random chains.
  */
-import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
 import fc from 'fast-check';
 import { Skeleton } from '../../src/core/chain/skeleton';
@@ -15,34 +13,7 @@ import { IkHistory } from '../../src/core/ik/history';
 import type { IkProblem, Obstacle, SolverOptions } from '../../src/core/ik/types';
 import { LOOKAHEAD_MAX_VARIABLES, ccdPartialSweep, ccdSolver, ccdUpdateCount, type CcdWorkspace } from '../../src/core/ik/ccd';
 import { arbChain, arbQ, loadChain } from '../helpers/chains';
-
-interface TargetFile { reach_upper_bound: number; reachable: { position: [number, number, number] }[]; unreachable: { position: [number, number, number] }[] }
-
-function loadTargets(name: string): TargetFile {
-  return JSON.parse(readFileSync(join(__dirname, '..', '..', 'bench', 'targets', `${name}.json`), 'utf8')) as TargetFile;
-}
-
-/**
- * The closest distance the chain can reach to t (bench README): planar chains |t| − reach; spatial7
- * and the snakes (first joint about z at the origin, so the second joint stays on the circle of
- * radius L1 in the XY plane) |t − c| − (reach − L1), c the point of that circle nearest t.
- */
-function closestReachable(name: string, t: number[], reach: number, sk: Skeleton): number {
-  if (name.startsWith('planar')) return Math.hypot(t[0], t[1], t[2]) - reach;
-  const L1 = Math.hypot(sk.origin[16 + 12], sk.origin[16 + 13], sk.origin[16 + 14]);
-  const rxy = Math.hypot(t[0], t[1]);
-  return Math.hypot(t[0] - (t[0] / rxy) * L1, t[1] - (t[1] / rxy) * L1, t[2]) - (reach - L1);
-}
-
-function withinLimits(sk: Skeleton): boolean {
-  for (let v = 0; v < sk.dof; v++) if (!(sk.q[v] >= sk.lower[v] && sk.q[v] <= sk.upper[v])) return false;
-  return true;
-}
-
-function allFinite(a: ArrayLike<number>): boolean {
-  for (let i = 0; i < a.length; i++) if (!Number.isFinite(a[i])) return false;
-  return true;
-}
+import { allFinite, closestReachable, loadTargets, withinLimits } from '../helpers/ik';
 
 function fromZero(sk: Skeleton, goals: GoalInput[], obstacles: Obstacle[] = [], locked?: number[]): IkProblem {
   sk.q.fill(0);

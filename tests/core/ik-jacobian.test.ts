@@ -4,8 +4,6 @@
  * humanoid's five effectors, each method's formula against its definition, obstacles, and property
  * tests on random chains (no NaN, limits after every step, determinism, history replay).
  */
-import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { Matrix, SingularValueDecomposition } from 'ml-matrix';
@@ -25,18 +23,12 @@ import type { JacobianWorkspace } from '../../src/core/ik/jacobianCommon';
 import { deepestPenetration, linkSegments } from '../../src/core/ik/layers/obstacles';
 import { symmetricEigenvalues } from '../../src/core/math/linalg';
 import { arbChain, arbQ, loadChain, serialChain, snakeAxis } from '../helpers/chains';
+import { allFinite, closestReachable, loadTargets, withinLimits } from '../helpers/ik';
 
 const SOLVERS: readonly Solver[] = [jacobianTransposeSolver, pseudoInverseSolver, dlsSolver, sdlsSolver];
 /** The enhanced variant: every layer on (the line search, the Newton stretch, the saddle escape, …). */
 const ENHANCED = { variant: 'enhanced' } as const;
 const VARIANTS = ['lecture', 'enhanced'] as const;
-
-interface TargetCase { q: number[]; position: [number, number, number]; rotation?: number[][] }
-interface TargetFile { reach_upper_bound: number; reachable: TargetCase[]; unreachable: { position: [number, number, number] }[] }
-
-function loadTargets(name: string): TargetFile {
-  return JSON.parse(readFileSync(join(__dirname, '..', '..', 'bench', 'targets', `${name}.json`), 'utf8')) as TargetFile;
-}
 
 /** Every k-th case, so a sample spreads over the whole file. */
 function sample<T>(all: T[], count: number): T[] {
@@ -50,29 +42,6 @@ function solveFromZero(sk: Skeleton, goals: GoalInput[], solver: Solver, options
   sk.forward();
   const problem = makeProblem(sk, goals, obstacles);
   return { problem, result: solve(problem, solver, options) };
-}
-
-/**
- * The closest distance the chain can reach to t (bench README): planar chains |t| − reach; spatial7
- * and the snakes (first joint about z at the origin, second joint on the circle of radius L1 in the
- * XY plane) |t − c| − (reach − L1), c the point of that circle nearest t.
- */
-function closestReachable(name: string, t: number[], reach: number, sk: Skeleton): number {
-  if (name.startsWith('planar')) return Math.hypot(t[0], t[1], t[2]) - reach;
-  const L1 = Math.hypot(sk.origin[16 + 12], sk.origin[16 + 13], sk.origin[16 + 14]);
-  const rxy = Math.hypot(t[0], t[1]);
-  const cx = (t[0] / rxy) * L1, cy = (t[1] / rxy) * L1;
-  return Math.hypot(t[0] - cx, t[1] - cy, t[2]) - (reach - L1);
-}
-
-function withinLimits(sk: Skeleton): boolean {
-  for (let v = 0; v < sk.dof; v++) if (!(sk.q[v] >= sk.lower[v] && sk.q[v] <= sk.upper[v])) return false;
-  return true;
-}
-
-function allFinite(a: ArrayLike<number>): boolean {
-  for (let i = 0; i < a.length; i++) if (!Number.isFinite(a[i])) return false;
-  return true;
 }
 
 function rotationOf(sk: Skeleton, k: number): number[] {
@@ -634,11 +603,15 @@ describe('targets out of reach: Newton steps in all four methods (newtonStretch.
       it(`${solver.name}: Δθ = (H + μI)⁻¹Jᵀe with H the Hessian of ½|t − p|² by finite differences, μ = ‖Jᵀe‖/maxStep (${name})`, () => {
         const sk = new Skeleton(loadChain(name));
         const seen = { newton: 0, own: 0, skipped: 0 };
+        const runs = name === 'snake100' ? 8 : 40;
         fc.assert(fc.property(arbQWithin(sk, name === 'snake100' ? 0.05 : 0.4), arbDirection(name === 'planar10'), fc.double({ min: 1.2, max: 2, noNaN: true }), (q, direction, beyond) => {
           seen[checkNewtonStep(solver, sk, q, direction, beyond)]++;
-        }), { numRuns: name === 'snake100' ? 8 : 40, seed: 31 });
+        }), { numRuns: runs, seed: 31 });
         // near the straight pose the Hessian is positive definite: most steps are Newton steps
         expect(seen.newton).toBeGreaterThanOrEqual(Math.ceil((seen.newton + seen.own) / 2));
+        // and the check above ran on most cases (a run where every case is skipped checks nothing);
+        // measured: all 40 on planar10 and spatial7, 7 of 8 on snake100, for all four methods
+        expect(seen.newton, `Newton steps checked of ${runs} (${JSON.stringify(seen)})`).toBeGreaterThanOrEqual(Math.ceil(0.75 * runs));
       });
     }
   }

@@ -8,8 +8,6 @@
  * test. Then: the enhanced code with every layer off is the lecture variant (to 1e-12), called
  * directly on random chains of hinges.
  */
-import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { Skeleton } from '../../src/core/chain/skeleton';
@@ -22,9 +20,7 @@ import { createCcdWorkspace, enhancedCcdSweep } from '../../src/core/ik/ccd';
 import { LiveRecovery, describeRecovery } from '../../src/core/ik/layers/recovery';
 import { lectureCcdSweep } from '../../src/core/ik/lecture/ccd';
 import { loadChain } from '../helpers/chains';
-
-interface TargetFile { reachable: { position: [number, number, number]; rotation?: number[][] }[]; unreachable: { position: [number, number, number] }[] }
-const targets = (name: string): TargetFile => JSON.parse(readFileSync(join(__dirname, '..', '..', 'bench', 'targets', `${name}.json`), 'utf8')) as TargetFile;
+import { loadTargets } from '../helpers/ik';
 
 // ─────────────────────────────────────────────────────────────────────────────────────────────
 // One problem, solved without and with a layer
@@ -134,7 +130,7 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
   restarts: () => {
     // a pose of the puma560 (to 1e-5) that the enhanced DLS misses from the straight start; restarts
     // from spread-out starts find it
-    const pose = targets('puma560').reachable[8];
+    const pose = loadTargets('puma560').reachable[8];
     const c: Case = { solver: 'dls', chain: loadChain('puma560'), goals: [{ position: pose.position, rotation: pose.rotation }], base: ENHANCED, loop: { tolerance: 1e-5, orientationTolerance: 1e-5 } };
     const { off, on } = both(c, 'restarts');
     expect(off.result.status).not.toBe('converged');
@@ -170,7 +166,7 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
 
   ccdExtrapolate: () => {
     // a planar3 target where plain CCD crawls (still 9 mm short after 100 sweeps)
-    const c: Case = { solver: 'ccd', chain: loadChain('planar3'), goals: [{ position: targets('planar3').reachable[2].position }], base: {} };
+    const c: Case = { solver: 'ccd', chain: loadChain('planar3'), goals: [{ position: loadTargets('planar3').reachable[2].position }], base: {} };
     const { off, on } = both(c, 'ccdExtrapolate');
     expect(off.result.status).toBe('max-iterations');
     expect(on.result.status).toBe('converged');
@@ -240,7 +236,7 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
   lineSearch: () => {
     // planar10 from the straight start: the pseudo-inverse's first steps overshoot and it stalls 2.8 m
     // away; halving the steps that raise the error, it converges
-    const c: Case = { solver: 'pseudo-inverse', chain: loadChain('planar10'), goals: [{ position: targets('planar10').reachable[52].position }], base: {} };
+    const c: Case = { solver: 'pseudo-inverse', chain: loadChain('planar10'), goals: [{ position: loadTargets('planar10').reachable[52].position }], base: {} };
     const { off, on } = both(c, 'lineSearch');
     expect(off.result.status).not.toBe('converged');
     expect(off.worse).toBeGreaterThan(0);
@@ -253,7 +249,7 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
   newtonStretch: () => {
     // planar10 toward a target beyond reach: the pseudo-inverse stops bent, 3.5 m away; the Newton
     // steps end stretched, |t| − reach away
-    const t = targets('planar10').unreachable[0].position;
+    const t = loadTargets('planar10').unreachable[0].position;
     const c: Case = { solver: 'pseudo-inverse', chain: loadChain('planar10'), goals: [{ position: t }], base: {} };
     const { off, on } = both(c, 'newtonStretch');
     const closest = Math.hypot(...t) - new Skeleton(loadChain('planar10')).reachUpperBound(0);
@@ -284,7 +280,7 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
   adaptiveDamping: () => {
     // spatial7 to 1e-6 m within 30 iterations: the constant λ = 0.1 m slows the last millimetres down;
     // λ = 0.3·|e| vanishes at the target
-    const c: Case = { solver: 'dls', chain: loadChain('spatial7'), goals: [{ position: targets('spatial7').reachable[7].position }], base: {}, loop: { tolerance: 1e-6, maxIterations: 30 } };
+    const c: Case = { solver: 'dls', chain: loadChain('spatial7'), goals: [{ position: loadTargets('spatial7').reachable[7].position }], base: {}, loop: { tolerance: 1e-6, maxIterations: 30 } };
     const { off, on } = both(c, 'adaptiveDamping');
     expect(off.result.status).toBe('max-iterations');
     expect(on.result.status).toBe('converged');
@@ -298,7 +294,7 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
 
   maxStep: () => {
     // the same planar10 case as the line search: the pseudo-inverse's huge first steps, capped at 0.5 rad
-    const c: Case = { solver: 'pseudo-inverse', chain: loadChain('planar10'), goals: [{ position: targets('planar10').reachable[52].position }], base: {} };
+    const c: Case = { solver: 'pseudo-inverse', chain: loadChain('planar10'), goals: [{ position: loadTargets('planar10').reachable[52].position }], base: {} };
     const { off, on } = both(c, 'maxStep');
     expect(off.largestChange).toBeGreaterThan(1);
     expect(off.result.status).not.toBe('converged');
@@ -311,7 +307,7 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
   clampDistance: () => {
     // spatial7, a target 1.2 m from the straight chain's tip: DLS's first step, sized for that error,
     // lands where it stalls; the error clamped to 1 m, it converges
-    const t = targets('spatial7').reachable[188].position;
+    const t = loadTargets('spatial7').reachable[188].position;
     const c: Case = { solver: 'dls', chain: loadChain('spatial7'), goals: [{ position: t }], base: {} };
     const { off, on } = both(c, 'clampDistance');
     expect(off.result.status).not.toBe('converged');
@@ -329,7 +325,7 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
   fabrikJointFit: () => {
     // spatial7: the lecture's points cannot all be taken by hinges about their own axes, and it stalls
     // 0.38 m away; passes that turn the real joints converge
-    const c: Case = { solver: 'fabrik', chain: loadChain('spatial7'), goals: [{ position: targets('spatial7').reachable[0].position }], base: {} };
+    const c: Case = { solver: 'fabrik', chain: loadChain('spatial7'), goals: [{ position: loadTargets('spatial7').reachable[0].position }], base: {} };
     const { off, on } = both(c, 'fabrikJointFit');
     expect(off.result.status).not.toBe('converged');
     expect(on.result.status).toBe('converged');
@@ -347,7 +343,7 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
 
   fabrikExtrapolate: () => {
     // planar2 nearly stretched: the joint-constrained passes crawl (alternating projections at a small angle)
-    const c: Case = { solver: 'fabrik', chain: loadChain('planar2'), goals: [{ position: targets('planar2').reachable[22].position }], base: { fabrikJointFit: true } };
+    const c: Case = { solver: 'fabrik', chain: loadChain('planar2'), goals: [{ position: loadTargets('planar2').reachable[22].position }], base: { fabrikJointFit: true } };
     const { off, on } = both(c, 'fabrikExtrapolate');
     expect(off.result.status).toBe('max-iterations');
     expect(on.result.status).toBe('converged');
@@ -357,7 +353,7 @@ const LAYER_TESTS: Record<LayerKey, () => void> = {
 
   fabrikGapSweep: () => {
     // planar2, a target near the root: the two passes undo each other, 43 mm short after 100 iterations
-    const c: Case = { solver: 'fabrik', chain: loadChain('planar2'), goals: [{ position: targets('planar2').reachable[30].position }], base: { fabrikJointFit: true } };
+    const c: Case = { solver: 'fabrik', chain: loadChain('planar2'), goals: [{ position: loadTargets('planar2').reachable[30].position }], base: { fabrikJointFit: true } };
     const { off, on } = both(c, 'fabrikGapSweep');
     expect(off.result.status).toBe('max-iterations');
     expect(off.result.positionError).toBeGreaterThan(0.01);

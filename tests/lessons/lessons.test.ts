@@ -319,7 +319,7 @@ describe('the lessons', () => {
 });
 
 // Where a slide's formula needs a condition, uses another convention or is wrong, the lesson must
-// quote the slide, say so in a check block, and demonstrate it live; tests/core/lecture-formulas
+// quote the slide, say so in a check block, and demonstrate it live; tests/lessons/lecture-formulas
 // must prove the finding against the core. One row per finding: lesson order, the slide's form (in a
 // slide block), the check's title, the widget that shows it, and the lecture-formulas test.
 const SLIDE_CORRECTIONS: { lesson: number; slide: RegExp; check: RegExp; widget: string; test: RegExp }[] = [
@@ -337,7 +337,7 @@ const SLIDE_CORRECTIONS: { lesson: number; slide: RegExp; check: RegExp; widget:
 describe('the slides’ corrections', () => {
   const files = readdirSync(join(ROOT, 'lessons')).filter((f) => /^\d+.*\.md$/.test(f)).sort();
   const sourceOf = (order: number) => readFileSync(join(ROOT, 'lessons', files.find((f) => Number(/^order:\s*(\d+)/m.exec(readFileSync(join(ROOT, 'lessons', f), 'utf8'))?.[1]) === order)!), 'utf8');
-  const formulaTests = readFileSync(join(ROOT, 'tests', 'core', 'lecture-formulas.test.ts'), 'utf8');
+  const formulaTests = readFileSync(join(ROOT, 'tests', 'lessons', 'lecture-formulas.test.ts'), 'utf8');
   const blocks = (text: string, kind: string) => [...text.matchAll(new RegExp(`^::: ${kind}\\b(.*)\\n([\\s\\S]*?)^:::$`, 'gm'))].map((m) => ({ head: m[1], body: m[2] }));
   for (const c of SLIDE_CORRECTIONS) {
     it(`lesson ${c.lesson}: ${c.check.source}`, () => {

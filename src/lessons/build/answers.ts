@@ -2,7 +2,7 @@
  * Exercise answers, computed by the core at build time. A lesson never types an answer in: it names
  * a computation and its inputs, e.g.
  *   answer="suvat find=t u=10 a=-9.81 s=3 pick=last"
- * and the build runs it. tests/core/lessons.test.ts re-derives every answer independently.
+ * and the build runs it. tests/lessons/lessons.test.ts re-derives every answer independently.
  *
  * Angles are in radians unless `unit=deg` is given (then the result is converted to degrees).
  * Every computation returns a number, or for choice/predict exercises an option key.

@@ -5,7 +5,7 @@
  * first two, so they live here, built from the core's linear algebra; the pseudo-inverse, the
  * transpose and DLS steps are the core's own lecture functions (src/core/ik/lecture/: transpose.ts
  * transposeDelta, pseudoInverse.ts pseudoInverseDelta, dls.ts dlsDelta), which the widgets call.
- * Checked in tests/core/lecture-formulas.test.ts. No DOM. Allocates (these are for display, once per
+ * Checked in tests/lessons/lecture-formulas.test.ts. No DOM. Allocates (these are for display, once per
  * redraw, not for a solver's inner loop).
  */
 import { createSvdWorkspace, luSolve, matTransposeMul, mulJt, svd, type SvdWorkspace } from '../../core/math/linalg';
