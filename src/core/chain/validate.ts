@@ -1,5 +1,5 @@
 /**
- * Reading a chain description (format `kinematics-chain/1`, see ./types.ts and DESIGN.md) from JSON
+ * Reading a chain description (format `kinematics-chain/1`, see ./types.ts and docs/ARCHITECTURE.md) from JSON
  * text or from an already-parsed value, with messages written for students and teachers.
  *
  * Every message names the chain, the joint or effector (by name and by index) and the field, and

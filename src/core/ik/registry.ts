@@ -3,7 +3,7 @@
  * unit, range and defaults. The command line, the playground's parameter panel, the URL state and the
  * lesson widgets all read it.
  *
- * Two variants (DESIGN.md "Variants and layers"):
+ * Two variants (docs/ARCHITECTURE.md, "The registry"):
  * - 'lecture', the default everywhere: exactly the update on the slide, or in the paper the slide
  *   cites, with only the lecture's own optimisations as the user sets them (CCD's damping,
  *   overshooting and restricted DoF; joint limits). Every layer is off.
