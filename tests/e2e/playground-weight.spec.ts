@@ -22,7 +22,7 @@ async function holdLazyChunk(page: Page) {
 }
 
 test.describe('lazy chunk after the first frame', () => {
-  test('the first frame (scene and formula) is drawn before the lazy chunk is asked for; editor and race work once it arrives', async ({ page }) => {
+  test('the first frame (scene and formula) is drawn before the lazy chunk is asked for; editor and race work once it arrives', async ({ page }, testInfo) => {
     const w = watch(page);
     const hold = await holdLazyChunk(page);
     await page.goto('/index.html?chain=planar3&solver=ccd&mode=step');
@@ -38,6 +38,9 @@ test.describe('lazy chunk after the first frame', () => {
     await page.locator('#panel-race summary').click();
     await page.locator('#panel-editor summary').click();
     await expect(page.locator('#panel-race')).toHaveAttribute('open', '');
+    await expect(page.locator('#panel-race .kp-panel-loading')).toHaveText('Loading…');
+    await page.locator('#panel-race').scrollIntoViewIfNeeded();
+    await savedShot(page, testInfo, 'weight-before-chunk-1280x720');
     const readyBefore = await page.evaluate(() => Promise.race([window.playground.ready.then(() => 'ready'), new Promise((r) => setTimeout(() => r('waiting'), 300))]));
     expect(readyBefore).toBe('waiting');
     hold.release();
