@@ -220,23 +220,34 @@ describe('the null-space motion', () => {
   const panda = loadChain('panda');
   const arbQ = fc.array(fc.double({ min: 0.05, max: 0.95, noNaN: true }), { minLength: 7, maxLength: 7 });
 
-  it('moves the effector by second order only, stays within the limits, and lowers the limit cost (random Panda poses)', () => {
+  it('moves the effector by second order only, stays within the limits, and goes up its secondary goal (random Panda poses)', () => {
     fc.assert(fc.property(arbQ, (u) => {
       const sk = new Skeleton(panda);
       sk.setQ(u.map((x, v) => sk.lower[v] + x * (sk.upper[v] - sk.lower[v])));
       const problem = makeProblem(sk, [poseOf(panda, Array.from(sk.q))]);
       const before = Float64Array.from(sk.q);
-      const cost = () => Array.from(sk.q).reduce((s, x, v) => s + ((x - (sk.lower[v] + sk.upper[v]) / 2) / ((sk.upper[v] - sk.lower[v]) / 2)) ** 2, 0);
-      const H0 = cost();
-      nullSpaceMotion(problem, createDiagnosisWorkspace(problem), new Float64Array(sk.dof));
-      const step = Math.max(...Array.from(sk.q, (x, v) => Math.abs(x - before[v])));
+      const z = new Float64Array(sk.dof);
+      nullSpaceMotion(problem, createDiagnosisWorkspace(problem), z);
+      const dq = Array.from(sk.q, (x, v) => x - before[v]);
+      const step = Math.max(...dq.map(Math.abs));
       expect(step).toBeLessThanOrEqual(0.05 + 1e-12);
       for (let v = 0; v < sk.dof; v++) expect(sk.q[v] >= sk.lower[v] && sk.q[v] <= sk.upper[v]).toBe(true);
       // the effector: to first order not at all (|Δp| ≤ C·step², C of the size of the arm)
       expect(maxPositionError(problem)).toBeLessThanOrEqual(2 * step * step + 1e-9);
       expect(maxOrientationError(problem)).toBeLessThanOrEqual(4 * step * step + 1e-9);
-      // the self-motion goes down H (the limits' part dominates away from singular poses) or moves nothing
-      expect(cost()).toBeLessThanOrEqual(H0 + 0.05);
+      // z, left in the scratch, is the secondary goal's gradient: −∇H of the limit cost
+      // H = Σ (θᵥ − midᵥ)² / (2 halfᵥ), plus ∇ log w scaled to a largest entry of 1
+      let largest = 0;
+      for (let v = 0; v < sk.dof; v++) {
+        const mid = (sk.lower[v] + sk.upper[v]) / 2, half = (sk.upper[v] - sk.lower[v]) / 2;
+        largest = Math.max(largest, Math.abs(z[v] + (before[v] - mid) / half));
+      }
+      expect(largest).toBeLessThanOrEqual(1 + 1e-9);
+      // Δθ = s (I − J†J) z with a projector that is symmetric and positive semi-definite, so the
+      // motion never goes against its goal: zᵀΔθ = s zᵀ(I − J†J)z ≥ 0. (The limit cost alone may rise
+      // where the manipulability's gradient outweighs it, near a singular pose.)
+      const ascent = dq.reduce((acc, d, v) => acc + d * z[v], 0);
+      expect(ascent).toBeGreaterThanOrEqual(-1e-12);
     }), { numRuns: 60 });
   });
 
