@@ -10,7 +10,10 @@ import { Skeleton } from '../../src/core/chain/skeleton';
 import { runCommand } from '../../src/cli/commands';
 import { SOLVERS, makeProblem, solve } from '../../src/core/ik/index';
 
-const UR5 = readFileSync(new URL('../../../shared/urdf/ur5.urdf', import.meta.url), 'utf8');
+// the published UR5 description, as the site ships it (public/urdf/ur5.urdf: a byte-for-byte copy of
+// ../shared/urdf/ur5.urdf, kept in the repository so that a clean clone tests it)
+const UR5_PATH = new URL('../../public/urdf/ur5.urdf', import.meta.url);
+const UR5 = readFileSync(UR5_PATH, 'utf8');
 
 type M = number[][];
 const mul = (A: M, B: M): M => A.map((row) => B[0].map((_, c) => row.reduce((s, x, k) => s + x * B[k][c], 0)));
@@ -174,7 +177,7 @@ describe('URDF import', () => {
     expect((ok.output.chain as { name: string }).name).toBe('ur5');
     const q = [[0.1, 0.2, 0.3, 0.4, 0.5, 0.6]];
     const byText = runCommand('fk', JSON.stringify({ chain: { urdf: UR5 }, q }));
-    const byPath = runCommand('fk', JSON.stringify({ chain: new URL('../../../shared/urdf/ur5.urdf', import.meta.url).pathname, q }));
+    const byPath = runCommand('fk', JSON.stringify({ chain: UR5_PATH.pathname, q }));
     expect(byText.code).toBe(0);
     expect(byPath.output).toEqual(byText.output);
     const ik = runCommand('ik', JSON.stringify({ chain: { urdf: UR5 }, solver: 'dls', targets: [{ position: [0.4, 0.2, 0.3] }] }));

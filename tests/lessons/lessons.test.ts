@@ -585,7 +585,7 @@ describe('students read a lesson, not a changelog', () => {
     expect(text).toMatch(/## Robots in files: URDF/);
     expect(text).toContain('](../index.html?urdf=urdf/ur5.urdf)');
     // the joint quoted in the lesson is the shipped file's, character for character in its numbers
-    const urdf = readFileSync(join(ROOT, '..', 'shared', 'urdf', 'ur5.urdf'), 'utf8');
+    const urdf = readFileSync(join(ROOT, 'public', 'urdf', 'ur5.urdf'), 'utf8');
     expect(urdf).toContain('<origin rpy="0.0 1.570796325 0.0" xyz="0.0 0.13585 0.0"/>');
     expect(text).toContain('<origin rpy="0.0 1.570796325 0.0" xyz="0.0 0.13585 0.0"/>');
   });
