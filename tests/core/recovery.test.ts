@@ -232,9 +232,11 @@ describe('the null-space motion', () => {
       const step = Math.max(...dq.map(Math.abs));
       expect(step).toBeLessThanOrEqual(0.05 + 1e-12);
       for (let v = 0; v < sk.dof; v++) expect(sk.q[v] >= sk.lower[v] && sk.q[v] <= sk.upper[v]).toBe(true);
-      // the effector: to first order not at all (|Δp| ≤ C·step², C of the size of the arm)
-      expect(maxPositionError(problem)).toBeLessThanOrEqual(2 * step * step + 1e-9);
-      expect(maxOrientationError(problem)).toBeLessThanOrEqual(4 * step * step + 1e-9);
+      // the effector: to first order not at all (|Δp| ≤ C·step², C of the size of the arm: fast-check
+      // found Panda poses with |Δp| = 2.0·step²; the same motion without the projection, z alone,
+      // moves it 0.02 m at step 0.05, above 4·step² = 0.01)
+      expect(maxPositionError(problem)).toBeLessThanOrEqual(4 * step * step + 1e-9);
+      expect(maxOrientationError(problem)).toBeLessThanOrEqual(8 * step * step + 1e-9);
       // z, left in the scratch, is the secondary goal's gradient: −∇H of the limit cost
       // H = Σ (θᵥ − midᵥ)² / (2 halfᵥ), plus ∇ log w scaled to a largest entry of 1
       let largest = 0;
