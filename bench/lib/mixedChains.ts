@@ -20,6 +20,7 @@
  */
 import { Skeleton } from '../../src/core/chain/skeleton';
 import { parseChain } from '../../src/core/chain/validate';
+import { mulberry32 } from '../../src/core/ik/solve';
 import type { ChainDescription, JointDescription, Vec3Tuple } from '../../src/core/chain/types';
 import type { TargetCase, TargetFile } from './chains';
 
@@ -34,17 +35,6 @@ const NAME = /^mixed(\d+)-(\d+)$/;
 export const isMixedChain = (name: string): boolean => NAME.test(name);
 export const mixedChainName = (seed: number, n = MIXED_JOINTS): string => `mixed${n}-${seed}`;
 
-/** Mulberry32 (Tommy Ettinger's 32-bit generator): a small seeded uniform generator on [0, 1). */
-function mulberry32(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 function unitVector(random: () => number): Vec3Tuple {
   for (;;) {

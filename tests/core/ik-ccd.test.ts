@@ -7,13 +7,12 @@ import { describe, expect, it, vi } from 'vitest';
 import fc from 'fast-check';
 import { Skeleton } from '../../src/core/chain/skeleton';
 import type { ChainDescription, JointType } from '../../src/core/chain/types';
-import { makeProblem, maxOrientationError, maxPositionError, positionError, type GoalInput } from '../../src/core/ik/goals';
+import { makeProblem, maxOrientationError, positionError, type GoalInput } from '../../src/core/ik/goals';
 import { solve, withDefaults, mulberry32 } from '../../src/core/ik/solve';
-import { IkHistory } from '../../src/core/ik/history';
 import type { IkProblem, Obstacle, SolverOptions } from '../../src/core/ik/types';
 import { LOOKAHEAD_MAX_VARIABLES, ccdPartialSweep, ccdSolver, ccdUpdateCount, type CcdWorkspace } from '../../src/core/ik/ccd';
 import { arbChain, arbQ, loadChain } from '../helpers/chains';
-import { allFinite, closestReachable, loadTargets, withinLimits } from '../helpers/ik';
+import { allFinite, closestReachable, loadTargets, recordTwiceAlike, withinLimits } from '../helpers/ik';
 
 function fromZero(sk: Skeleton, goals: GoalInput[], obstacles: Obstacle[] = [], locked?: number[]): IkProblem {
   sk.q.fill(0);
@@ -659,17 +658,7 @@ describe('properties on random chains with limits', () => {
   it('deterministic bit for bit; history replays every iteration exactly; a full partial sweep is the step', () => {
     fc.assert(fc.property(arbCase(), (s) => {
       const opts = withDefaults({ ...s.options, maxIterations: 12, stallIterations: 1000 } as Partial<SolverOptions>);
-      const run = () => {
-        const problem = build(s);
-        const history = new IkHistory();
-        history.reset(problem.skeleton, maxPositionError(problem), 0);
-        solve(problem, ccdSolver, opts, { onStep: (t) => history.push(problem.skeleton, t) });
-        return { problem, history };
-      };
-      const a = run(), b = run();
-      expect(a.history.length).toBe(b.history.length);
-      for (let i = 0; i < a.history.length; i++) expect(Array.from(a.history.entries[i].q)).toEqual(Array.from(b.history.entries[i].q));
-      const { problem, history } = a;
+      const { problem, history } = recordTwiceAlike(() => build(s), ccdSolver, opts);
       const ws = ccdSolver.createWorkspace(problem, opts) as CcdWorkspace;
       for (let i = 0; i + 1 < history.length; i++) {
         history.restore(problem.skeleton, i);

@@ -9,12 +9,11 @@ import { Skeleton } from '../../src/core/chain/skeleton';
 import type { ChainDescription } from '../../src/core/chain/types';
 import { makeProblem, maxPositionError, positionError, type GoalInput } from '../../src/core/ik/goals';
 import { solve, withDefaults, mulberry32 } from '../../src/core/ik/solve';
-import { IkHistory } from '../../src/core/ik/history';
 import type { IkProblem } from '../../src/core/ik/types';
 import { fabrikPointCount, fabrikSolver } from '../../src/core/ik/fabrik';
 import { ccdSolver } from '../../src/core/ik/ccd';
 import { arbChain, arbQ, loadChain } from '../helpers/chains';
-import { allFinite, closestReachable, loadTargets, withinLimits } from '../helpers/ik';
+import { allFinite, closestReachable, loadTargets, recordTwiceAlike, withinLimits } from '../helpers/ik';
 
 function fromZero(sk: Skeleton, goals: GoalInput[], locked?: number[]): IkProblem {
   sk.q.fill(0);
@@ -382,17 +381,7 @@ describe('properties on random chains (trees, every joint type) with limits', ()
     it(`${variant}: deterministic bit for bit, and history replays every iteration exactly (restored in order)`, () => {
       fc.assert(fc.property(arbCase, (s) => {
         const opts = withDefaults({ variant, maxIterations: 12, stallIterations: 1000 });
-        const run = () => {
-          const problem = build(s);
-          const history = new IkHistory();
-          history.reset(problem.skeleton, maxPositionError(problem), 0);
-          solve(problem, fabrikSolver, opts, { onStep: (t) => history.push(problem.skeleton, t) });
-          return { problem, history };
-        };
-        const a = run(), b = run();
-        expect(a.history.length).toBe(b.history.length);
-        for (let i = 0; i < a.history.length; i++) expect(Array.from(a.history.entries[i].q)).toEqual(Array.from(b.history.entries[i].q));
-        const { problem, history } = a;
+        const { problem, history } = recordTwiceAlike(() => build(s), fabrikSolver, opts);
         const ws = fabrikSolver.createWorkspace(problem, opts);
         for (let i = 0; i + 1 < history.length; i++) {
           history.restore(problem.skeleton, i);

@@ -7,19 +7,8 @@
  * logs no error), and the teachers' page with its permalinks.
  */
 import { test, expect, type Page, type Locator } from '@playwright/test';
+import { watchLessonPage as watch } from './helpers/lessonPage';
 
-/** Console errors, page errors, CSP violations and requests that leave this origin. */
-function watch(page: Page) {
-  const problems: string[] = [];
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  page.on('request', (r) => {
-    const url = new URL(r.url());
-    if (url.protocol === 'data:' || url.protocol === 'blob:') return;
-    if (url.hostname !== '127.0.0.1') problems.push(`request to another origin: ${r.url()}`);
-  });
-  return problems;
-}
 
 async function widget(page: Page, id: string): Promise<Locator> {
   const w = page.locator(`#${id}`);

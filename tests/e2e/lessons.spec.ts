@@ -8,6 +8,7 @@
  */
 import { test, expect, type Page, type Locator } from '@playwright/test';
 import AxeBuilder from '@axe-core/playwright';
+import { watchLessonPage as watch } from './helpers/lessonPage';
 import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -29,18 +30,6 @@ const LESSONS: LessonInfo[] = readdirSync(LESSON_DIR)
 
 const UP_FRONT_BUDGET = 150 * 1024; // bytes, gzip
 
-/** Collects console errors, page errors and requests that leave this origin. */
-function watch(page: Page) {
-  const problems: string[] = [];
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(`console: ${m.text()}`); });
-  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
-  page.on('request', (r) => {
-    const url = new URL(r.url());
-    if (url.protocol === 'data:' || url.protocol === 'blob:') return;
-    if (url.hostname !== '127.0.0.1') problems.push(`request to another origin: ${r.url()}`);
-  });
-  return problems;
-}
 
 /** Gzip size of everything the page fetched before the student did anything. */
 function measureUpFront(page: Page) {

@@ -14,7 +14,8 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { Skeleton } from '../../src/core/chain/skeleton';
 import type { ChainDescription } from '../../src/core/chain/types';
-import { frames, open, state, watch, type PlaygroundState, type Vec3 } from './helpers/playground';
+import { frames, open, state, type PlaygroundState, type Vec3 } from './helpers/playground';
+import { failOnErrorsAndForeignRequests } from './helpers/watchEach';
 
 const chain = (name: string) => JSON.parse(readFileSync(join(process.cwd(), 'public', 'chains', `${name}.json`), 'utf8')) as ChainDescription;
 
@@ -37,12 +38,7 @@ const PANDA_STALL = [0.271, -0.781, 2.499, -1.549, 0.978, 1.068, -1.393];
 
 test.describe('live IK', () => {
   test.describe.configure({ timeout: 120_000 });
-  let watched: ReturnType<typeof watch>;
-  test.beforeEach(({ page }) => { watched = watch(page); });
-  test.afterEach(() => {
-    expect(watched.errors, 'console errors').toEqual([]);
-    expect(watched.foreign, 'requests to other origins').toEqual([]);
-  });
+  failOnErrorsAndForeignRequests();
 
   test('a stalled Panda pose recovers, and the page names the recovery; without the layer it stays stalled, with the reason', async ({ page }) => {
     await open(page, 'chain=panda&solver=dls&mode=ik&variant=enhanced');
@@ -192,11 +188,7 @@ test.describe('live IK', () => {
 });
 
 test.describe('rough edges', () => {
-  let watched: ReturnType<typeof watch>;
-  test.beforeEach(({ page }) => { watched = watch(page); });
-  test.afterEach(() => {
-    expect(watched.errors, 'console errors').toEqual([]);
-  });
+  failOnErrorsAndForeignRequests();
 
   for (const [what, query, size] of [
     ['desktop', 'chain=planar4&race=ccd,jacobian-transpose,dls,fabrik&mode=step', { width: 1280, height: 720 }],

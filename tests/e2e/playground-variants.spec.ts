@@ -6,7 +6,8 @@
  * switching their avoidance on; lecture FABRIK refusing a chain; bad input never breaking the page.
  */
 import { test, expect, type Page } from '@playwright/test';
-import { open, state, watch, type PlaygroundState } from './helpers/playground';
+import { open, state, type PlaygroundState } from './helpers/playground';
+import { failOnErrorsAndForeignRequests } from './helpers/watchEach';
 
 type V2 = [number, number];
 
@@ -67,12 +68,7 @@ const banner = (page: Page) => page.locator('.kp-messages');
 
 test.describe('variants', () => {
   test.describe.configure({ timeout: 120_000 });
-  let watched: ReturnType<typeof watch>;
-  test.beforeEach(({ page }) => { watched = watch(page); });
-  test.afterEach(() => {
-    expect(watched.errors, 'console errors').toEqual([]);
-    expect(watched.foreign, 'requests to other origins').toEqual([]);
-  });
+  failOnErrorsAndForeignRequests();
 
   test('the page\'s default CCD and Jacobian transpose step the slide\'s rules exactly (planar3)', async ({ page }) => {
     // CCD, the page's default solver and variant; a tolerance the steps below do not reach, so that

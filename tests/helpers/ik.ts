@@ -4,7 +4,12 @@
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { expect } from 'vitest';
 import type { Skeleton } from '../../src/core/chain/skeleton';
+import { maxPositionError } from '../../src/core/ik/goals';
+import { IkHistory } from '../../src/core/ik/history';
+import { solve } from '../../src/core/ik/solve';
+import type { IkProblem, Solver, SolverOptions } from '../../src/core/ik/types';
 
 /** One case of a target file: the joint variables it was made from, and the pose they reach. */
 export interface TargetCase { q: number[]; position: [number, number, number]; rotation?: number[][] }
@@ -38,4 +43,22 @@ export function withinLimits(sk: Skeleton): boolean {
 export function allFinite(a: ArrayLike<number>): boolean {
   for (let i = 0; i < a.length; i++) if (!Number.isFinite(a[i])) return false;
   return true;
+}
+
+/**
+ * Solves the problem `build()` makes twice, recording every iteration, and expects both records to be
+ * the same bit for bit; returns the first run's problem and record.
+ */
+export function recordTwiceAlike(build: () => IkProblem, solver: Solver, options: SolverOptions): { problem: IkProblem; history: IkHistory } {
+  const run = () => {
+    const problem = build();
+    const history = new IkHistory();
+    history.reset(problem.skeleton, maxPositionError(problem), 0);
+    solve(problem, solver, options, { onStep: (t) => history.push(problem.skeleton, t) });
+    return { problem, history };
+  };
+  const a = run(), b = run();
+  expect(a.history.length).toBe(b.history.length);
+  for (let i = 0; i < a.history.length; i++) expect(Array.from(a.history.entries[i].q)).toEqual(Array.from(b.history.entries[i].q));
+  return a;
 }
