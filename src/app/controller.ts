@@ -175,7 +175,7 @@ export class Controller {
 
   /** Called when something a panel shows has changed (throttled while running). Returns an unsubscribe. */
   onChange(fn: () => void): () => void { this.listeners.add(fn); return () => this.listeners.delete(fn); }
-  /** Called at every change and after every frame that changed the state, unthrottled (for cheap readouts and controls), and with every onChange. */
+  /** Called at every change and after every frame that changed the state when onChange is not (it is throttled), so that cheap readouts and controls stay current; listeners of both see every state. */
   onFrame(fn: () => void): () => void { this.frameListeners.add(fn); return () => this.frameListeners.delete(fn); }
   onMessage(fn: (m: Message) => void): () => void { this.messageListeners.add(fn); return () => this.messageListeners.delete(fn); }
   message(text: string, kind: MessageKind = 'error'): void { for (const fn of this.messageListeners) fn({ text, kind }); }

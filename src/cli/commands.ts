@@ -1,6 +1,6 @@
 /**
- * The command-line interface's commands, as pure functions from a parsed JSON request to a JSON
- * response (the programmers' level of control, lecture slide "Hierarchies": "Usable by programmers
+ * The command-line interface's commands, as functions from a parsed JSON request to a JSON response
+ * (they read chain and URDF files a request names, and `ik` reports its time) (the programmers' level of control, lecture slide "Hierarchies": "Usable by programmers
  * (API)"). `kin.ts` does the reading and writing; tests call these directly.
  *
  *   fk:       {"chain", "q": [[...], ...]}                     → {"results": [{"effectors": {name: {position, rotation}}}]}

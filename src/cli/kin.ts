@@ -1,7 +1,7 @@
 /**
  * `npm run --silent kin -- <command>`: reads one JSON document on stdin, writes one JSON document on
  * stdout. Bad input exits with code 2, a one-line message on stderr and {"error": "..."} on stdout.
- * Commands: fk, jacobian, suvat, ik (see ./commands.ts).
+ * Commands: fk, jacobian, suvat, ik, convert (see ./commands.ts).
  */
 import { runCommand } from './commands';
 

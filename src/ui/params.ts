@@ -18,7 +18,7 @@ export const ITERATIONS_PER_FRAME_DEFAULT = 1000;
 
 /** The page's own option (live IK's budget per frame), in the registry's shape. */
 export const ITERATIONS_PER_FRAME: OptionSpec = {
-  key: 'iterationsPerFrame' as OptionKey, label: 'Iterations per frame (live IK)', help: 'Live IK spends at most this many iterations (and 8 ms) per frame.',
+  key: 'iterationsPerFrame' as OptionKey, label: 'Iterations per frame (live IK)', help: 'Live IK spends at most this many iterations (and 7 ms, with the scene update) per frame.',
   type: 'integer', unit: '', min: 1, max: 1000, default: ITERATIONS_PER_FRAME_DEFAULT,
 };
 

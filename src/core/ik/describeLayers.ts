@@ -1,7 +1,7 @@
 /**
  * What the layers did in one iteration, in words, from the trace's numbers (StepTrace.layers): for
- * the playground's formula panel, the lessons and the command line. One sentence per layer that
- * acted, such as "line search: step halved twice, error 0.31 → 0.12 m". Empty in the lecture variant.
+ * the playground's formula panel and the lessons. One note per layer that acted: its label ("Line
+ * search") and what it did ("step halved twice, error 0.31 m → 0.12 m"). Empty in the lecture variant.
  * Allocates (strings): call it for display, not in a solver's loop.
  */
 import { LAYERS, type LayerKey } from './registry';
