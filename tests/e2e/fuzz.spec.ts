@@ -145,7 +145,14 @@ for (const path of PAGES) {
     // (the last action may have started a navigation: let it finish, then come back if it left)
     const back = async (): Promise<void> => { await page.waitForLoadState(); if (!samePage(page.url(), url)) await page.goto(url); };
     await back();
-    expect(await answers(page, 30_000, back), 'the page answers within 30 s').toBe(true);
+    let ok = await answers(page, 30_000, back);
+    if (!ok && await navigationPending(page)) {
+      // the Chromium state described above (a link left no committed document), if it is that
+      test.info().annotations.push({ type: 'note', description: 'at the end: a navigation never committed; navigated again' });
+      await page.goto(url).catch(async () => { await page.waitForLoadState(); await page.goto(url); });
+      ok = await answers(page, 30_000, back);
+    }
+    expect(ok, 'the page answers within 30 s').toBe(true);
     if (hung) test.info().annotations.push({ type: 'note', description: `${hung} input action(s) were never acknowledged; the page answered after each` });
     if (path === '/index.html') {
       const s = await page.evaluate(async () => { await window.playground.ready; await window.playground.load({ mode: 'step' }); window.playground.reset(); return window.playground.step(); });
