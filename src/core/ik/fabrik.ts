@@ -117,14 +117,12 @@ import { leaveSaddleAfter, type SaddleScratch } from './layers/saddleEscape';
 import { DEFAULT_OPTIONS, createLayerTrace, resetLayerTrace, type IkProblem, type Solver, type SolverOptions, type StepTrace } from './types';
 import { createExtrapolation, extrapolate, restoreFrames, saveFrames, type Extrapolation } from './layers/extrapolate';
 import { createLectureFabrik, lectureFabrikStep, lectureFabrikSupport, type LectureFabrik } from './lecture/fabrik';
-import { gatherHingeSums, hingeBackwardPass, hingeForwardPass, hingePathOf, type HingePath } from './fabrikHinges';
+import { LEVER_EPSILON, LEVER_JOINTS, gatherHingeSums, hingeBackwardPass, hingeForwardPass, hingePathOf, type HingePath } from './fabrikHinges';
 
 /** Step 5 (see the top): an iteration that removed less than this share of the error gets the effectors' sweep. */
 const GAP = 0.1;
-/** Points closer than this (metres) to a pivot, or to a hinge's axis line, cannot steer that joint. */
-const LEVER_EPSILON = 1e-9;
-/** How far towards the root the forward pass looks for a point a joint can move. */
-const LEVER_SEARCH = 16;
+/** How far towards the root the forward pass looks for a point a joint can move: two candidates a joint (its origin before and after its own motion), over LEVER_JOINTS joints. */
+const LEVER_SEARCH = 2 * LEVER_JOINTS;
 
 export interface FabrikWorkspace {
   /** per effector: the goal's index (−1 when the effector has no goal) */

@@ -46,10 +46,10 @@ import { JointKind, type Skeleton } from '../chain/skeleton';
 import { multiplyRigid } from '../math/transform';
 import type { IkProblem } from './types';
 
-/** Points closer than this (metres) to a hinge's axis line cannot steer it (./fabrik.ts LEVER_EPSILON). */
-const LEVER_EPSILON = 1e-9;
-/** How many joints toward the root the forward pass looks for a lever (./fabrik.ts LEVER_SEARCH, two candidates a joint). */
-const LEVER_JOINTS = 8;
+/** Points closer than this (metres) to a pivot, or to a hinge's axis line, cannot steer that joint (both FABRIK passes). */
+export const LEVER_EPSILON = 1e-9;
+/** How many joints toward the root the forward pass looks for a lever (./fabrik.ts looks at two candidates a joint). */
+export const LEVER_JOINTS = 8;
 
 /** A chain's hinge path, and the flat arrays of its passes. */
 export interface HingePath {
