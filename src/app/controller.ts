@@ -24,6 +24,7 @@ import { checkRace, parseRaceEntry } from './race';
 import { isPreset, loadPreset, checkSize, errorMessage } from './chains';
 import type { Mode, PageVariant, PlaygroundState, RaceEntry, RunStatus, Vec3 } from './types';
 import { checkOptions, ITERATIONS_PER_FRAME_DEFAULT } from '../ui/params';
+import type { Message, MessageKind, ShowOptions } from '../ui/model';
 import type { LaneInput } from '../view/chainScene';
 import { Viewport, type CameraState, type DragPhase, type GizmoMode } from '../view/viewport';
 import type { Surface } from '../view/surface';
@@ -57,12 +58,6 @@ export interface LoadConfig {
   camera?: CameraState | null;
 }
 
-export type MessageKind = 'error' | 'info';
-export interface Message { text: string; kind: MessageKind }
-
-/** Play speeds, iterations per second. */
-export const SPEEDS = [1, 2, 4, 8, 15, 30, 60] as const;
-
 export const JACOBIAN_SOLVERS: readonly SolverName[] = ['jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls'];
 
 /**
@@ -93,8 +88,6 @@ interface Lane {
   labelDamped: boolean;
   labelLimited: boolean;
 }
-
-export interface ShowOptions { axes: boolean; columns: boolean; ellipsoid: boolean; trail: boolean; overlays: boolean }
 
 export class Controller {
   readonly viewport: Viewport | null;
@@ -1247,11 +1240,6 @@ function ccdLabel(s: { angle: number; desired: number; clampedByDamping: boolean
 }
 
 function capitalise(s: string): string { return s ? s[0].toUpperCase() + s.slice(1) + (/[.!?]$/.test(s) ? '' : '.') : s; }
-
-/** A solver's short name (registry SOLVER_INFO.short), for tight places: lane captions, the plot's legend, the readout. */
-export function labelOf(s: SolverName): string {
-  return SOLVER_INFO[s]?.short ?? String(s);
-}
 
 /** The options without the layers (the Variant box and a variant given to load() put the preset's back). */
 function withoutLayers(options: Partial<SolverOptions>): Partial<SolverOptions> {

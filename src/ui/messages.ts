@@ -4,7 +4,7 @@
  * announcing iteration, error and status after each action.
  */
 import { h, icon } from './dom';
-import type { Message } from '../app/controller';
+import type { Message } from './model';
 
 export class MessageBanner {
   readonly el: HTMLElement;

@@ -6,7 +6,7 @@
  * state() returns as soon as a window.playground call returns.
  */
 import type { Controller } from '../app/controller';
-import { labelOf } from '../app/controller';
+import { labelOf } from './model';
 import { SOLVER_INFO } from '../core/ik/registry';
 import { h, setText } from './dom';
 import { fixed, num, plain, STATUS_TEXT } from './format';

@@ -5,7 +5,7 @@
  * once the run shown has converged.
  */
 import type { Controller } from '../app/controller';
-import { SPEEDS } from '../app/controller';
+import { SPEEDS } from './model';
 import { h, iconButton, setButtonLabel, setText, uid } from './dom';
 
 export class Transport {

@@ -5,7 +5,8 @@
  * loaded leaves the previous one in place.
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import type { Controller as ControllerType, LoadConfig, Message } from '../../src/app/controller';
+import type { Controller as ControllerType, LoadConfig } from '../../src/app/controller';
+import type { Message } from '../../src/ui/model';
 import { loadChain } from '../helpers/chains';
 
 let Controller: typeof ControllerType;
