@@ -12,8 +12,9 @@
  */
 import { Skeleton } from '../core/chain/skeleton';
 import type { ChainDescription } from '../core/chain/types';
-import { analyticJacobian } from '../core/chain/jacobian';
-import { createSvdWorkspace, svd, type SvdWorkspace } from '../core/math/linalg';
+import { createEllipsoidWorkspace, manipulabilityEllipsoid, type EllipsoidWorkspace } from '../core/chain/ellipsoid';
+import { defaultObstacles, defaultPoses, isPlanar } from '../core/chain/defaults';
+import { rotationFromRpy, rpyFromRotation } from '../core/math/transform';
 import { analyticSupport } from '../core/ik/analytic';
 import { maxOrientationError } from '../core/ik/goals';
 import { SOLVER_NAMES, type Obstacle, type SolverName, type SolverOptions, type StepTrace, type Variant } from '../core/ik/types';
@@ -74,11 +75,7 @@ interface Lane {
   input: LaneInput;
   trailBuf: Float64Array;
   /** J (3 × dof) of the ellipsoid's effector at the pose shown, its SVD, and U/σ padded to 3 */
-  J3: Float64Array;
-  svd: SvdWorkspace;
-  U: Float64Array;
-  sigma: Float64Array;
-  effectorList: Int32Array;
+  ellipsoid: EllipsoidWorkspace;
   /** e (3) at the pose shown, and the views the scene reads (allocated once per lane) */
   e3: Float64Array;
   jacobianView: { J: Float64Array; m: number; n: number; e: Float64Array };
@@ -403,15 +400,14 @@ export class Controller {
         ccd: null, ccdMotion: 0, jacobian: null, jacobianEffector: 0, jacobianRow0: 0, showColumns: true,
         ellipsoid: null, ellipsoidEffector: 0, trail: null, trailCount: 0, trailHighlight: -1, fabrik: null, showAxes: this.show.axes, selected: 0,
       };
-      const J3 = new Float64Array(3 * sk.dof), e3 = new Float64Array(3), U = new Float64Array(9), sigma = new Float64Array(3);
+      const ellipsoid = createEllipsoidWorkspace(sk.dof), e3 = new Float64Array(3);
       return {
         session, variant, input,
         trailBuf: new Float64Array(3 * 1024),
-        J3, svd: createSvdWorkspace(3, Math.max(1, sk.dof)), U, sigma,
-        effectorList: Int32Array.of(0),
+        ellipsoid,
         e3,
-        jacobianView: { J: J3, m: 3, n: sk.dof, e: e3 },
-        ellipsoidView: { U, sigma },
+        jacobianView: { J: ellipsoid.J, m: 3, n: sk.dof, e: e3 },
+        ellipsoidView: { U: ellipsoid.U, sigma: ellipsoid.sigma },
         labelAngle: NaN, labelDamped: false, labelLimited: false,
       };
     });
@@ -421,10 +417,11 @@ export class Controller {
     const lane = this.lanes[0];
     this.computeJacobian(lane);
     let maxCol = 0;
-    for (let c = 0; c < ref.dof; c++) maxCol = Math.max(maxCol, Math.hypot(lane.J3[c], lane.J3[ref.dof + c], lane.J3[2 * ref.dof + c]));
+    const J = lane.ellipsoid.J;
+    for (let c = 0; c < ref.dof; c++) maxCol = Math.max(maxCol, Math.hypot(J[c], J[ref.dof + c], J[2 * ref.dof + c]));
     const reach = this.reach(ref);
     this.columnScale = maxCol > 1e-9 ? (0.25 * reach) / maxCol : 1;
-    this.ellipsoidScale = lane.sigma[0] > 1e-9 ? (0.16 * reach) / lane.sigma[0] : 1;
+    this.ellipsoidScale = lane.ellipsoid.sigma[0] > 1e-9 ? (0.16 * reach) / lane.ellipsoid.sigma[0] : 1;
     if (this.viewport) {
       const vp = this.viewport;
       vp.setLaneCount(this.lanes.length);
@@ -753,9 +750,9 @@ export class Controller {
   private rotateTarget(goal: number, R: Float64Array, phase: DragPhase): void {
     if (!this.rotations || !(goal >= 0 && goal < this.goalCount)) return;
     if (phase === 'start') { this.pause(); return; }
-    // roll, pitch, yaw of R = Rz(yaw)·Ry(pitch)·Rx(roll) (as rotationFromRpy), rounded to 1e-4 rad for short links
+    // roll, pitch, yaw of R (row-major), rounded to 1e-4 rad for short links
     const r = (v: number) => Math.round(v * 1e4) / 1e4;
-    const roll = Math.atan2(R[7], R[8]), pitch = -Math.asin(Math.max(-1, Math.min(1, R[6]))), yaw = Math.atan2(R[3], R[0]);
+    const [roll, pitch, yaw] = rpyFromRotation(R, 0, 3, 1, new Float64Array(3), 0);
     if (![roll, pitch, yaw].every(Number.isFinite)) return;
     this.rpy[3 * goal] = r(roll); this.rpy[3 * goal + 1] = r(pitch); this.rpy[3 * goal + 2] = r(yaw);
     rotationFromRpy(this.rpy, 3 * goal, this.rotations, 9 * goal);
@@ -1146,12 +1143,12 @@ export class Controller {
         lane.e3[1] = this.mode === 'fk' ? 0 : g.position[1] - E[b + 13];
         lane.e3[2] = this.mode === 'fk' ? 0 : g.position[2] - E[b + 14];
       }
-      input.jacobianEffector = lane.effectorList[0];
+      input.jacobianEffector = lane.ellipsoid.effectorList[0];
       input.ellipsoid = wantE ? lane.ellipsoidView : null;
-      input.ellipsoidEffector = lane.effectorList[0];
+      input.ellipsoidEffector = lane.ellipsoid.effectorList[0];
       // trail
       if (this.show.trail && this.mode === 'step') {
-        input.trailCount = s.trail(lane.effectorList[0], lane.trailBuf);
+        input.trailCount = s.trail(lane.ellipsoid.effectorList[0], lane.trailBuf);
         input.trail = lane.trailBuf;
         input.trailHighlight = s.cursor;
       } else if (this.show.trail && this.mode === 'ik') {
@@ -1178,27 +1175,15 @@ export class Controller {
     const lane = this.lanes[0];
     if (!lane) return null;
     this.computeJacobian(lane);
-    return { J: lane.J3, n: lane.session.skeleton.dof, sigma: lane.sigma, U: lane.U, effector: lane.effectorList[0] };
+    const ws = lane.ellipsoid;
+    return { J: ws.J, n: lane.session.skeleton.dof, sigma: ws.sigma, U: ws.U, effector: ws.effectorList[0] };
   }
 
-  /** J (position rows) of the selected goal's effector at the pose shown, and its SVD padded to 3×3. */
+  /** J (position rows) of the selected goal's effector at the pose shown, and its SVD padded to 3×3 (the core's manipulabilityEllipsoid). */
   private computeJacobian(lane: Lane): void {
-    const s = lane.session, sk = s.skeleton;
+    const s = lane.session;
     const sel = Math.min(this.viewport?.selected ?? 0, s.problem.goals.length - 1);
-    lane.effectorList[0] = s.problem.goals[Math.max(0, sel)]?.effector ?? 0;
-    analyticJacobian(sk, lane.effectorList, 3, lane.J3);
-    if (sk.dof === 0) { lane.sigma.fill(0); lane.U.fill(0); lane.U[0] = lane.U[4] = lane.U[8] = 1; return; }
-    const r = svd(lane.J3, 3, sk.dof, lane.svd);
-    // U: 3×r row-major → 3×3 (missing columns completed by cross products)
-    const U = lane.U, k = r.r;
-    U.fill(0);
-    lane.sigma.fill(0);
-    for (let c = 0; c < k && c < 3; c++) {
-      lane.sigma[c] = r.sigma[c];
-      for (let row = 0; row < 3; row++) U[3 * row + c] = r.U[row * k + c];
-    }
-    if (k < 2) { const ux = U[0], uy = U[3], uz = U[6]; const h = Math.abs(ux) > 0.9 ? [0, 1, 0] : [1, 0, 0]; U[1] = uy * h[2] - uz * h[1]; U[4] = uz * h[0] - ux * h[2]; U[7] = ux * h[1] - uy * h[0]; normaliseColumn(U, 1); }
-    if (k < 3) { U[2] = U[3] * U[7] - U[6] * U[4]; U[5] = U[6] * U[1] - U[0] * U[7]; U[8] = U[0] * U[4] - U[3] * U[1]; normaliseColumn(U, 2); }
+    manipulabilityEllipsoid(s.skeleton, s.problem.goals[Math.max(0, sel)]?.effector ?? 0, lane.ellipsoid);
   }
 
   destroy(): void {
@@ -1223,11 +1208,6 @@ function livePositionError(s: IkSession): number {
     e = Math.max(e, Math.hypot(g.position[0] - E[b + 12], g.position[1] - E[b + 13], g.position[2] - E[b + 14]));
   }
   return e;
-}
-
-function normaliseColumn(U: Float64Array, c: number): void {
-  const l = Math.hypot(U[c], U[3 + c], U[6 + c]) || 1;
-  U[c] /= l; U[3 + c] /= l; U[6 + c] /= l;
 }
 
 function ccdLabel(s: { angle: number; desired: number; clampedByDamping: boolean; clampedByLimit: boolean }, motion: number): string {
@@ -1274,96 +1254,6 @@ function rpyList(rpy: Float64Array): Vec3[] {
   const out: Vec3[] = [];
   for (let k = 0; k < rpy.length / 3; k++) out.push([rpy[3 * k], rpy[3 * k + 1], rpy[3 * k + 2]]);
   return out;
-}
-
-/** R = Rz(yaw)·Ry(pitch)·Rx(roll) (URDF), written row-major into out[o..o+9). */
-export function rotationFromRpy(rpy: Float64Array, ro: number, out: Float64Array, o: number): void {
-  const cr = Math.cos(rpy[ro]), sr = Math.sin(rpy[ro]);
-  const cp = Math.cos(rpy[ro + 1]), sp = Math.sin(rpy[ro + 1]);
-  const cy = Math.cos(rpy[ro + 2]), sy = Math.sin(rpy[ro + 2]);
-  out[o] = cy * cp; out[o + 1] = cy * sp * sr - sy * cr; out[o + 2] = cy * sp * cr + sy * sr;
-  out[o + 3] = sy * cp; out[o + 4] = sy * sp * sr + cy * cr; out[o + 5] = sy * sp * cr - cy * sr;
-  out[o + 6] = -sp; out[o + 7] = cp * sr; out[o + 8] = cp * cr;
-}
-
-/**
- * A chain's default poses: `home` bends every angle a little (so no Jacobian starts singular), the
- * targets are where the effectors are at a pose bent further (reachable by construction), and the
- * rotations are the effectors' orientations there.
- */
-export function defaultPoses(sk: Skeleton): { home: Float64Array; targets: Float64Array; rpy: Float64Array } {
-  let angles = 0;
-  for (let v = 0; v < sk.dof; v++) if (sk.variableUnit[v] === 0 && sk.jointTypes[sk.variableJoint[v]] !== 'spherical') angles++;
-  const s = Math.min(0.3, 1.2 / Math.max(1, angles));
-  const home = new Float64Array(sk.dof), far = new Float64Array(sk.dof);
-  for (let v = 0; v < sk.dof; v++) {
-    const type = sk.jointTypes[sk.variableJoint[v]];
-    if (type === 'spherical') { home[v] = 0; far[v] = v % 3 === 1 ? 0.35 : 0; continue; }
-    if (sk.variableUnit[v] === 0) { home[v] = s; far[v] = 2.5 * s; }
-    else {
-      const lo = sk.lower[v], hi = sk.upper[v];
-      home[v] = 0;
-      far[v] = Number.isFinite(lo) && Number.isFinite(hi) ? lo + 0.6 * (hi - lo) : 0.1;
-    }
-  }
-  const probe = new Skeleton(sk.description);
-  probe.setQ(home);
-  probe.clampToLimits();
-  home.set(probe.q);
-  probe.setQ(far);
-  probe.clampToLimits();
-  probe.forward();
-  const targets = new Float64Array(3 * sk.effectorCount);
-  const rpy = new Float64Array(3 * sk.effectorCount);
-  const E = probe.effectorFrame;
-  for (let k = 0; k < sk.effectorCount; k++) {
-    const b = 16 * k;
-    const r = (v: number) => Math.round(v * 1e4) / 1e4;
-    targets[3 * k] = r(E[b + 12]); targets[3 * k + 1] = r(E[b + 13]); targets[3 * k + 2] = r(E[b + 14]);
-    // rpy of R (column-major frame): yaw = atan2(r10, r00), pitch = −asin(r20), roll = atan2(r21, r22)
-    rpy[3 * k] = Math.atan2(E[b + 6], E[b + 10]);
-    rpy[3 * k + 1] = -Math.asin(Math.max(-1, Math.min(1, E[b + 2])));
-    rpy[3 * k + 2] = Math.atan2(E[b + 1], E[b]);
-  }
-  return { home, targets, rpy };
-}
-
-/** One sphere between the first effector's start and its target (the lecture's "obstacles"). */
-export function defaultObstacles(sk: Skeleton, home: Float64Array, targets: Float64Array): Obstacle[] {
-  const probe = new Skeleton(sk.description);
-  probe.setQ(home);
-  const E = probe.effectorFrame;
-  const sx = E[12], sy = E[13], sz = E[14];
-  const tx = targets[0], ty = targets[1], tz = targets[2];
-  let reach = 0;
-  for (let k = 0; k < sk.effectorCount; k++) reach = Math.max(reach, sk.reachUpperBound(k));
-  const mx = (sx + tx) / 2, my = (sy + ty) / 2, mz = (sz + tz) / 2;
-  // push the sphere a little towards the root so the straight path is blocked, not the target
-  const J = probe.jointFrame;
-  const rx = J[12], ry = J[13], rz = J[14];
-  const cx = mx + 0.15 * (rx - mx), cy = my + 0.15 * (ry - my), cz = mz + 0.15 * (rz - mz);
-  const gap = Math.min(Math.hypot(tx - cx, ty - cy, tz - cz), Math.hypot(sx - cx, sy - cy, sz - cz));
-  const radius = Math.max(0.02 * reach, Math.min(0.16 * reach, 0.6 * gap));
-  return [{ center: [cx, cy, cz], radius }];
-}
-
-/** A chain that moves in one plane normal to z: revolute axes along z, slides in the plane, effectors at one height. */
-export function isPlanar(sk: Skeleton): boolean {
-  const J = sk.jointFrame;
-  let z0: number | null = null;
-  for (let i = 0; i < sk.jointCount; i++) {
-    const t = sk.jointTypes[i];
-    if (t === 'fixed') continue;
-    const f = 16 * i, lx = sk.axis[3 * i], ly = sk.axis[3 * i + 1], lz = sk.axis[3 * i + 2];
-    const az = J[f + 2] * lx + J[f + 6] * ly + J[f + 10] * lz;
-    if (t === 'revolute') { if (Math.abs(Math.abs(az) - 1) > 1e-9) return false; }
-    else if (t === 'prismatic') { if (Math.abs(az) > 1e-9) return false; }
-    else return false;
-    if (z0 === null) z0 = J[f + 14];
-    else if (Math.abs(J[f + 14] - z0) > 1e-9) return false;
-  }
-  for (let k = 0; k < sk.effectorCount; k++) if (z0 !== null && Math.abs(sk.effectorFrame[16 * k + 14] - z0) > 1e-9) return false;
-  return sk.jointCount > 0;
 }
 
 export { isPreset };

@@ -14,6 +14,46 @@ export function setIdentity(out: Float64Array, o = 0): Float64Array {
 }
 
 /**
+ * Rotation R = Rz(yaw)·Ry(pitch)·Rx(roll) (URDF rpy: fixed-axis roll about x, then pitch about y,
+ * then yaw about z), written into out with element (row r, column c) at o + r·rowStride + c·colStride:
+ * strides (3, 1) give a row-major 3×3, (1, 4) the rotation part of a column-major 4×4 transform.
+ */
+export function setRpyRotation(
+  out: Float64Array, o: number, rowStride: number, colStride: number,
+  roll: number, pitch: number, yaw: number,
+): Float64Array {
+  const cr = Math.cos(roll), sr = Math.sin(roll);
+  const cp = Math.cos(pitch), sp = Math.sin(pitch);
+  const cy = Math.cos(yaw), sy = Math.sin(yaw);
+  const r0 = o, r1 = o + rowStride, r2 = o + 2 * rowStride, c1 = colStride, c2 = 2 * colStride;
+  // Rz·Ry·Rx, written out row by row
+  out[r0] = cy * cp; out[r0 + c1] = cy * sp * sr - sy * cr; out[r0 + c2] = cy * sp * cr + sy * sr;
+  out[r1] = sy * cp; out[r1 + c1] = sy * sp * sr + cy * cr; out[r1 + c2] = sy * sp * cr - cy * sr;
+  out[r2] = -sp; out[r2 + c1] = cp * sr; out[r2 + c2] = cp * cr;
+  return out;
+}
+
+/** R = Rz(yaw)·Ry(pitch)·Rx(roll) of the angles rpy[ro..ro+3) (roll, pitch, yaw), row-major 3×3 into out[o..o+9). */
+export function rotationFromRpy(rpy: ArrayLike<number>, ro: number, out: Float64Array, o: number): Float64Array {
+  return setRpyRotation(out, o, 3, 1, rpy[ro], rpy[ro + 1], rpy[ro + 2]);
+}
+
+/**
+ * The inverse of setRpyRotation (same strides): roll, pitch, yaw of R into out[oo..oo+3), from
+ * r20 = −sin(pitch), r21/r22 = tan(roll), r10/r00 = tan(yaw). Pitch is clamped to ±π/2 (gimbal lock
+ * at its ends, where roll and yaw share one angle).
+ */
+export function rpyFromRotation(
+  R: ArrayLike<number>, o: number, rowStride: number, colStride: number, out: Float64Array, oo: number,
+): Float64Array {
+  const r1 = o + rowStride, r2 = o + 2 * rowStride;
+  out[oo] = Math.atan2(R[r2 + colStride], R[r2 + 2 * colStride]);
+  out[oo + 1] = -Math.asin(Math.max(-1, Math.min(1, R[r2])));
+  out[oo + 2] = Math.atan2(R[r1], R[o]);
+  return out;
+}
+
+/**
  * Transform from a URDF origin: translation xyz, rotation R = Rz(yaw)·Ry(pitch)·Rx(roll).
  * (URDF specification, <origin rpy="roll pitch yaw">: fixed-axis roll about x, then pitch about y, then yaw about z.)
  */
@@ -23,16 +63,8 @@ export function setFromOrigin(
   xyz: ArrayLike<number>,
   rpy: ArrayLike<number>,
 ): Float64Array {
-  const cr = Math.cos(rpy[0]), sr = Math.sin(rpy[0]);
-  const cp = Math.cos(rpy[1]), sp = Math.sin(rpy[1]);
-  const cy = Math.cos(rpy[2]), sy = Math.sin(rpy[2]);
-  // Rz·Ry·Rx, written out row by row
-  const r00 = cy * cp, r01 = cy * sp * sr - sy * cr, r02 = cy * sp * cr + sy * sr;
-  const r10 = sy * cp, r11 = sy * sp * sr + cy * cr, r12 = sy * sp * cr - cy * sr;
-  const r20 = -sp, r21 = cp * sr, r22 = cp * cr;
-  out[o] = r00; out[o + 1] = r10; out[o + 2] = r20; out[o + 3] = 0;
-  out[o + 4] = r01; out[o + 5] = r11; out[o + 6] = r21; out[o + 7] = 0;
-  out[o + 8] = r02; out[o + 9] = r12; out[o + 10] = r22; out[o + 11] = 0;
+  setRpyRotation(out, o, 1, 4, rpy[0], rpy[1], rpy[2]);
+  out[o + 3] = 0; out[o + 7] = 0; out[o + 11] = 0;
   out[o + 12] = xyz[0]; out[o + 13] = xyz[1]; out[o + 14] = xyz[2]; out[o + 15] = 1;
   return out;
 }
