@@ -12,7 +12,6 @@
  */
 import { Skeleton } from '../core/chain/skeleton';
 import type { ChainDescription } from '../core/chain/types';
-import { createEllipsoidWorkspace, manipulabilityEllipsoid, type EllipsoidWorkspace } from '../core/chain/ellipsoid';
 import { defaultObstacles, defaultPoses, isPlanar } from '../core/chain/defaults';
 import { rotationFromRpy, rpyFromRotation } from '../core/math/transform';
 import { analyticSupport } from '../core/ik/analytic';
@@ -26,7 +25,7 @@ import { isPreset, loadPreset, checkSize, errorMessage } from './chains';
 import type { Mode, PageVariant, PlaygroundState, RaceEntry, RunStatus, Vec3 } from './types';
 import { checkOptions, ITERATIONS_PER_FRAME_DEFAULT } from '../ui/params';
 import type { Message, MessageKind, ShowOptions } from '../ui/model';
-import type { LaneInput } from '../view/chainScene';
+import { createLane, displayScales, frameCamera, rebuildScenes, syncScene, updateEllipsoid, type Lane } from './sceneSync';
 import { Viewport, type CameraState, type DragPhase, type GizmoMode } from '../view/viewport';
 import type { Surface } from '../view/surface';
 import { PALETTES, type ThemeName } from '../view/palette';
@@ -59,32 +58,12 @@ export interface LoadConfig {
   camera?: CameraState | null;
 }
 
-export const JACOBIAN_SOLVERS: readonly SolverName[] = ['jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls'];
-
 /**
  * A frame's own work in live IK (solving and updating the scene, not three.js's drawing), ms: 1 ms
  * under the 8 ms a frame may take, for the loop's own overhead and the spread of one iteration's time
  * (the solving stops before an iteration that would overrun, judging by the frame's earlier ones).
  */
 export const FRAME_BUDGET_MS = 7;
-
-interface Lane {
-  session: IkSession;
-  /** the variant this lane's race entry names ('ccd:enhanced'), or null: the page's variant */
-  variant: Variant | null;
-  input: LaneInput;
-  trailBuf: Float64Array;
-  /** J (3 × dof) of the ellipsoid's effector at the pose shown, its SVD, and U/σ padded to 3 */
-  ellipsoid: EllipsoidWorkspace;
-  /** e (3) at the pose shown, and the views the scene reads (allocated once per lane) */
-  e3: Float64Array;
-  jacobianView: { J: Float64Array; m: number; n: number; e: Float64Array };
-  ellipsoidView: { U: Float64Array; sigma: Float64Array };
-  /** what the CCD angle label shows now */
-  labelAngle: number;
-  labelDamped: boolean;
-  labelLimited: boolean;
-}
 
 export class Controller {
   readonly viewport: Viewport | null;
@@ -392,46 +371,17 @@ export class Controller {
     const description = this.description!;
     const entries = this.race && this.mode !== 'fk' ? this.race.map(parseRaceEntry) : [{ solver: this.solver, variant: null }];
     const q0 = this.homeQ;
-    this.lanes = entries.map(({ solver: name, variant }) => {
-      const session = new IkSession(description, name, this.laneOptions(name, variant), this.targets, this.rotations, this.obstacles, this.locked, q0);
-      const sk = session.skeleton;
-      const input: LaneInput = {
-        skeleton: sk, targets: this.targets, rotations: this.rotations, showTargets: this.mode !== 'fk',
-        ccd: null, ccdMotion: 0, jacobian: null, jacobianEffector: 0, jacobianRow0: 0, showColumns: true,
-        ellipsoid: null, ellipsoidEffector: 0, trail: null, trailCount: 0, trailHighlight: -1, fabrik: null, showAxes: this.show.axes, selected: 0,
-      };
-      const ellipsoid = createEllipsoidWorkspace(sk.dof), e3 = new Float64Array(3);
-      return {
-        session, variant, input,
-        trailBuf: new Float64Array(3 * 1024),
-        ellipsoid,
-        e3,
-        jacobianView: { J: ellipsoid.J, m: 3, n: sk.dof, e: e3 },
-        ellipsoidView: { U: ellipsoid.U, sigma: ellipsoid.sigma },
-        labelAngle: NaN, labelDamped: false, labelLimited: false,
-      };
-    });
+    this.lanes = entries.map(({ solver: name, variant }) => createLane(
+      new IkSession(description, name, this.laneOptions(name, variant), this.targets, this.rotations, this.obstacles, this.locked, q0),
+      variant, this.targets, this.rotations, this.mode, this.show.axes));
     this.lanes.forEach((_, i) => this.reportSolverError(i));
-    // display scales, from the home pose
-    const ref = this.lanes[0].session.skeleton;
-    const lane = this.lanes[0];
-    this.computeJacobian(lane);
-    let maxCol = 0;
-    const J = lane.ellipsoid.J;
-    for (let c = 0; c < ref.dof; c++) maxCol = Math.max(maxCol, Math.hypot(J[c], J[ref.dof + c], J[2 * ref.dof + c]));
-    const reach = this.reach(ref);
-    this.columnScale = maxCol > 1e-9 ? (0.25 * reach) / maxCol : 1;
-    this.ellipsoidScale = lane.ellipsoid.sigma[0] > 1e-9 ? (0.16 * reach) / lane.ellipsoid.sigma[0] : 1;
+    const scales = displayScales(this.lanes[0], this.reach(this.lanes[0].session.skeleton), this.viewport?.selected ?? 0);
+    this.columnScale = scales.column;
+    this.ellipsoidScale = scales.ellipsoid;
     if (this.viewport) {
       const vp = this.viewport;
       vp.setLaneCount(this.lanes.length);
-      this.lanes.forEach((l, i) => {
-        const scene = vp.lanes[i];
-        // each lane has its own skeleton, so its meshes are rebuilt with the lanes
-        scene.setChain(l.session.skeleton, this.goalCount, this.obstacles);
-        scene.setScales(this.columnScale, this.ellipsoidScale);
-      });
-      vp.rebuildLabels();
+      rebuildScenes(vp, this.lanes, this.goalCount, this.obstacles, this.columnScale, this.ellipsoidScale);
       vp.targets = this.targets;
       vp.rotations = this.rotations;
       vp.obstacles = this.obstacles;
@@ -441,37 +391,7 @@ export class Controller {
   }
 
   /** The default camera for the chain: top view for planar chains, else a 3D view of the chain and its targets. */
-  frameCamera(): void {
-    const vp = this.viewport, sk = this.reference, main = this.main;
-    if (!vp || !sk || !main) return;
-    const reach = this.reach(sk);
-    const J = main.skeleton.jointFrame, E = main.skeleton.effectorFrame;
-    let root = 0;
-    while (sk.parent[root] >= 0) root = sk.parent[root];
-    if (this.planar && this.lanes.length === 1) {
-      // the whole reachable disk around the root
-      vp.setView('top');
-      vp.frame(J[16 * root + 12], J[16 * root + 13], J[16 * root + 14], reach * 1.02);
-      return;
-    }
-    // the bounding box of the joints, effectors and targets
-    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-    const add = (x: number, y: number, z: number) => { const p = [x, y, z]; for (let a = 0; a < 3; a++) { lo[a] = Math.min(lo[a], p[a]); hi[a] = Math.max(hi[a], p[a]); } };
-    for (let i = 0; i < sk.jointCount; i++) add(J[16 * i + 12], J[16 * i + 13], J[16 * i + 14]);
-    for (let k = 0; k < sk.effectorCount; k++) add(E[16 * k + 12], E[16 * k + 13], E[16 * k + 14]);
-    for (let k = 0; k < this.goalCount; k++) add(this.targets[3 * k], this.targets[3 * k + 1], this.targets[3 * k + 2]);
-    const half = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2;
-    if (this.planar) {
-      // race lanes are small: frame the chain and its target, a little more than tightly, with the
-      // view's centre raised so that the picture sits below the lane's caption (its top ~15 %)
-      const r = Math.max(half * 1.45, reach * 0.3);
-      vp.setView('top');
-      vp.frame((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2 + 0.2 * r, (lo[2] + hi[2]) / 2, r);
-      return;
-    }
-    vp.setView('3d');
-    vp.frame((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2, Math.max(half * 1.2, reach * 0.3));
-  }
+  frameCamera(): void { frameCamera(this); }
 
   // ───────────────────────────── actions ─────────────────────────────
 
@@ -876,8 +796,7 @@ export class Controller {
     const vp = this.viewport;
     if (vp) {
       vp.setPalette(PALETTES[theme]);
-      this.lanes.forEach((l, i) => { vp.lanes[i].setChain(l.session.skeleton, this.goalCount, this.obstacles); vp.lanes[i].setScales(this.columnScale, this.ellipsoidScale); });
-      vp.rebuildLabels();
+      rebuildScenes(vp, this.lanes, this.goalCount, this.obstacles, this.columnScale, this.ellipsoidScale);
     }
     this.changed();
   }
@@ -1112,78 +1031,16 @@ export class Controller {
     for (const fn of this.frameListeners) fn();
   }
 
-  /** Copies the core's state into each lane's LaneInput and hands it to the scene. Allocates nothing. */
-  private sync(): void {
-    const vp = this.viewport;
-    const jacobianMethod = JACOBIAN_SOLVERS.includes(this.solver);
-    for (let i = 0; i < this.lanes.length; i++) {
-      const lane = this.lanes[i], s = lane.session, input = lane.input;
-      const trace = this.trace(i);
-      const overlays = this.show.overlays;
-      // CCD: the sub-step just made
-      input.ccd = null;
-      if (overlays && trace?.substeps && trace.substeps.length > 0 && s.solverName === 'ccd') {
-        const n = trace.substeps.length;
-        input.ccd = trace.substeps[n - 1];
-        input.ccdMotion = s.ccdMotion(this.mode === 'step' && s.sub > 0 ? s.sub - 1 : n - 1);
-      }
-      input.fabrik = overlays && trace?.fabrik ? trace.fabrik.forward : null;
-      // J at the pose shown: its columns as arrows, and the ellipsoid
-      const wantJ = overlays && (this.mode === 'fk' || JACOBIAN_SOLVERS.includes(s.solverName)) && (this.show.columns || this.show.ellipsoid);
-      // the ellipsoid belongs to the Jacobian methods (in FK the column arrows show J)
-      const wantE = overlays && this.show.ellipsoid && this.mode !== 'fk' && (JACOBIAN_SOLVERS.includes(s.solverName) || jacobianMethod);
-      if (wantJ || wantE) this.computeJacobian(lane);
-      input.jacobian = wantJ && this.show.columns ? lane.jacobianView : null;
-      input.showColumns = s.skeleton.dof <= 64;
-      if (input.jacobian) {
-        // e at the pose shown: target − effector of the first goal
-        const g = s.problem.goals[0];
-        const E = s.skeleton.effectorFrame, b = 16 * g.effector;
-        lane.e3[0] = this.mode === 'fk' ? 0 : g.position[0] - E[b + 12];
-        lane.e3[1] = this.mode === 'fk' ? 0 : g.position[1] - E[b + 13];
-        lane.e3[2] = this.mode === 'fk' ? 0 : g.position[2] - E[b + 14];
-      }
-      input.jacobianEffector = lane.ellipsoid.effectorList[0];
-      input.ellipsoid = wantE ? lane.ellipsoidView : null;
-      input.ellipsoidEffector = lane.ellipsoid.effectorList[0];
-      // trail
-      if (this.show.trail && this.mode === 'step') {
-        input.trailCount = s.trail(lane.ellipsoid.effectorList[0], lane.trailBuf);
-        input.trail = lane.trailBuf;
-        input.trailHighlight = s.cursor;
-      } else if (this.show.trail && this.mode === 'ik') {
-        input.trail = s.liveTrail;
-        input.trailCount = s.liveCount;
-        input.trailHighlight = -1;
-      } else input.trail = null;
-      input.showTargets = this.mode !== 'fk';
-      if (vp && vp.lanes[i]) {
-        // the angle label's text changes only when the sub-step does (strings are not made per frame)
-        if (input.ccd && (input.ccd.angle !== lane.labelAngle || input.ccd.clampedByDamping !== lane.labelDamped || input.ccd.clampedByLimit !== lane.labelLimited)) {
-          lane.labelAngle = input.ccd.angle; lane.labelDamped = input.ccd.clampedByDamping; lane.labelLimited = input.ccd.clampedByLimit;
-          vp.setLabelText(i, 0, ccdLabel(input.ccd, input.ccdMotion));
-        }
-        input.selected = vp.selected;
-        vp.lanes[i].sync(input, vp.camera);
-      }
-    }
-    if (vp) { vp.rotations = this.rotations; vp.syncGizmo(); }
-  }
+  /** The scene sync (sceneSync.ts): the sessions' state into the lanes' LaneInput, then the scene. Allocates nothing. */
+  private sync(): void { syncScene(this); }
 
   /** J (3 × dof, position rows) of the selected goal's effector at the pose shown, with its σ and U (3×3). */
   poseJacobian(): { J: Float64Array; n: number; sigma: Float64Array; U: Float64Array; effector: number } | null {
     const lane = this.lanes[0];
     if (!lane) return null;
-    this.computeJacobian(lane);
+    updateEllipsoid(lane, this.viewport?.selected ?? 0);
     const ws = lane.ellipsoid;
     return { J: ws.J, n: lane.session.skeleton.dof, sigma: ws.sigma, U: ws.U, effector: ws.effectorList[0] };
-  }
-
-  /** J (position rows) of the selected goal's effector at the pose shown, and its SVD padded to 3×3 (the core's manipulabilityEllipsoid). */
-  private computeJacobian(lane: Lane): void {
-    const s = lane.session;
-    const sel = Math.min(this.viewport?.selected ?? 0, s.problem.goals.length - 1);
-    manipulabilityEllipsoid(s.skeleton, s.problem.goals[Math.max(0, sel)]?.effector ?? 0, lane.ellipsoid);
   }
 
   destroy(): void {
@@ -1208,15 +1065,6 @@ function livePositionError(s: IkSession): number {
     e = Math.max(e, Math.hypot(g.position[0] - E[b + 12], g.position[1] - E[b + 13], g.position[2] - E[b + 14]));
   }
   return e;
-}
-
-function ccdLabel(s: { angle: number; desired: number; clampedByDamping: boolean; clampedByLimit: boolean }, motion: number): string {
-  // a turn that rounds to zero reads 0.0°, not −0.0°
-  const shown = motion === 1 ? s.angle.toFixed(3) : ((s.angle * 180) / Math.PI).toFixed(1);
-  const text = /^-0\.0+$/.test(shown) ? shown.slice(1) : shown;
-  const v = (motion === 1 ? `Δd = ${text} m` : `Δθ = ${text}°`).replace('-', '\u2212');
-  const why = s.clampedByLimit ? ' · limit' : s.clampedByDamping ? ' · damped' : '';
-  return v + why;
 }
 
 function capitalise(s: string): string { return s ? s[0].toUpperCase() + s.slice(1) + (/[.!?]$/.test(s) ? '' : '.') : s; }
@@ -1257,3 +1105,4 @@ function rpyList(rpy: Float64Array): Vec3[] {
 }
 
 export { isPreset };
+export { JACOBIAN_SOLVERS } from './sceneSync';
