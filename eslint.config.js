@@ -11,6 +11,10 @@ const noBuild = {
   message: 'Only build-time code imports src/lessons/build (the vite plugin, tests, bench, scripts): the page must not (docs/ARCHITECTURE.md).',
 };
 
+/** The ui layer's messages (its rule is below, after the view's). */
+const uiOnly = 'src/ui imports only src/core, the view (src/view/palette.ts; other view modules for types only), stylesheets and itself; never src/app: a panel receives a PlaygroundModel (src/ui/model.ts; docs/ARCHITECTURE.md).';
+const uiViewTypes = 'src/ui imports from the view only its palette, and types (docs/ARCHITECTURE.md).';
+
 export default tseslint.config(
   { ignores: ['dist/**', 'node_modules/**', 'learn/**', 'test-results/**', 'playwright-report/**', 'bench/results/**'] },
   ...tseslint.configs.recommended,
@@ -74,7 +78,29 @@ export default tseslint.config(
       }],
     },
   },
-  // Pending (issue 13): "src/ui imports only the core, the view's palette and types, and itself" cannot hold
-  // until the panels receive a PlaygroundModel interface instead of the Controller: see docs/ARCHITECTURE.md,
-  // "Known exceptions", for the imports that break it today.
+  {
+    // The panels (src/ui) import only the core, the view's palette (and the view's other modules for their
+    // types), stylesheets and src/ui itself; never the app: they receive a PlaygroundModel (src/ui/model.ts).
+    files: ['src/ui/*.ts'],
+    rules: {
+      '@typescript-eslint/no-restricted-imports': ['error', {
+        patterns: [
+          { regex: '^(?!\\./|\\.\\./(core|view)/|\\.\\./styles/[\\w-]+\\.css$)', message: uiOnly },
+          { regex: '^\\.\\./view/(?!palette$)', allowTypeImports: true, message: uiViewTypes },
+        ],
+      }],
+    },
+  },
+  {
+    // the same rule one folder down (src/ui/kit): `../` is src/ui itself
+    files: ['src/ui/*/*.ts'],
+    rules: {
+      '@typescript-eslint/no-restricted-imports': ['error', {
+        patterns: [
+          { regex: '^(?!\\./|\\.\\./(?!\\.\\./)|\\.\\./\\.\\./(core|view)/)', message: uiOnly },
+          { regex: '^\\.\\./\\.\\./view/(?!palette$)', allowTypeImports: true, message: uiViewTypes },
+        ],
+      }],
+    },
+  },
 );

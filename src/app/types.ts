@@ -1,29 +1,17 @@
 /**
  * The public shapes shared by the playground page, the embeddable chain widget (./widget.ts) and the
- * scripting interface `window.playground` (./README-scripting.md). Plain data only.
+ * scripting interface `window.playground` (./README-scripting.md). Plain data only. The words they
+ * use (Mode, PageVariant, RaceEntry, RunStatus, Vec3) are the panels' model's (src/ui/model.ts).
  */
 import type { SolverName, SolverOptions, Variant } from '../core/ik/types';
+import type { Mode, PageVariant, RaceEntry, RunStatus, Vec3 } from '../ui/model';
 
 export type { SolverName, SolverOptions, Variant };
-
-/**
- * What the page calls the options' variant (core/ik/registry.ts variantOf): a preset's name, or
- * 'custom' when a layer differs from the preset.
- */
-export type PageVariant = Variant | 'custom';
-
-/** A race entry: a solver, which runs the page's variant, or a solver and a variant ('ccd:enhanced'). */
-export type RaceEntry = SolverName | `${SolverName}:${Variant}`;
-
-/** FK: joint sliders; IK: live IK (drag and the chain follows); step: step-through. */
-export type Mode = 'fk' | 'ik' | 'step';
-export const MODES: readonly Mode[] = ['fk', 'ik', 'step'];
+export type { Mode, PageVariant, RaceEntry, RunStatus, Vec3 };
 
 /** The panels a widget can show beside its scene. */
 export type PanelName = 'controls' | 'formula' | 'jacobian' | 'joints' | 'plot' | 'trace' | 'ellipsoid';
 export const PANEL_NAMES: readonly PanelName[] = ['controls', 'formula', 'jacobian', 'joints', 'plot', 'trace', 'ellipsoid'];
-
-export type Vec3 = [number, number, number];
 
 /**
  * Configuration of an embedded chain widget (and the subset of the playground's state a link carries).
@@ -87,5 +75,3 @@ export interface PlaygroundState {
   /** the racing solvers, when racing, each with the variant its lane runs */
   race: { solver: SolverName; variant: PageVariant; iteration: number; error: number; status: RunStatus }[];
 }
-
-export type RunStatus = 'ready' | 'iterating' | 'converged' | 'stalled' | 'max-iterations' | 'unreachable' | 'fk';

@@ -12,11 +12,11 @@
  * robot is applied the editor lists its effectors, and the ones left unticked are removed (a gripper's
  * two fingers may become one tool point).
  */
-import type { Controller } from '../app/controller';
+import type { PlaygroundModel } from './model';
 import type { ChainDescription, JointDescription, JointType } from '../core/chain/types';
 import { JOINT_DOF, JOINT_TYPES } from '../core/chain/types';
 import { ChainError, formatErrors, validateChain, MAX_CHAIN_TEXT_LENGTH } from '../core/chain/validate';
-import { MAX_PLAYGROUND_JOINTS, parseUserChain, errorMessage } from '../app/chains';
+import { MAX_PLAYGROUND_JOINTS, parseUserChain, errorMessage } from './chainFiles';
 import { h, icon, setText, uid } from './dom';
 import { loadDraft, saveDraft, storeChain } from './storage';
 import { parseNumber } from './urlState';
@@ -61,7 +61,7 @@ export class ChainEditor {
   /** called when a dropped file needs the editor on screen (to open its panel) */
   onReveal: () => void = () => {};
 
-  constructor(private readonly c: Controller) {
+  constructor(private readonly c: PlaygroundModel) {
     const errId = uid('editor-err');
     this.errors = h('div', { id: errId, class: 'kp-editor-errors', role: 'alert' });
     this.status = h('p', { class: 'kp-editor-status', role: 'status' });

@@ -6,7 +6,7 @@
  * registry.ts LAYERS) changed the step, one line per layer says what it did, with its numbers, in
  * the core's words (describeLayers). The lecture variant has no such line.
  */
-import type { Controller } from '../app/controller';
+import type { PlaygroundModel } from './model';
 import { describeLayers } from '../core/ik/describeLayers';
 import type { CcdSubstep, StepTrace } from '../core/ik/types';
 import type { AnalyticStepTrace } from '../core/ik/analytic';
@@ -25,7 +25,7 @@ export class FormulaPanel {
   readonly el: HTMLElement;
   private lastKey = '';
 
-  constructor(private readonly c: Controller) {
+  constructor(private readonly c: PlaygroundModel) {
     this.el = h('div', { class: 'kp-formula', 'aria-live': 'off' });
     c.onChange(() => this.update());
     this.update();

@@ -3,7 +3,7 @@
  * Δθ as a bar per joint variable, and the singular values as bars with the manipulability
  * w = Πσᵢ (it falls to 0 at a singularity, where the ellipsoid in the scene collapses).
  */
-import type { Controller } from '../app/controller';
+import type { PlaygroundModel } from './model';
 import { manipulability } from '../core/math/linalg';
 import { h, setText } from './dom';
 import { fixed, num } from './format';
@@ -22,7 +22,7 @@ export class JacobianPanel {
   private lastKey = '';
   private watching = false;
 
-  constructor(private readonly c: Controller, private readonly parts: { matrix: boolean; sigma: boolean } = { matrix: true, sigma: true }) {
+  constructor(private readonly c: PlaygroundModel, private readonly parts: { matrix: boolean; sigma: boolean } = { matrix: true, sigma: true }) {
     this.caption = h('p', { class: 'kp-note' });
     this.table = h('table', { class: 'kp-matrix' });
     this.bars = h('div', { class: 'kp-bars', 'aria-label': 'Δθ per joint variable' });

@@ -2,7 +2,7 @@
  * The joint values table: each variable's value (degrees or metres), its limits, a lock (the lecture's
  * "restricting DoF"), and in FK mode a slider. Long chains show the first rows and a "Show all" button.
  */
-import type { Controller } from '../app/controller';
+import type { PlaygroundModel } from './model';
 import { h, setText, uid } from './dom';
 import { fixed } from './format';
 
@@ -18,7 +18,7 @@ export class JointsPanel {
   private builtFor: unknown = null;
   private showAll = false;
 
-  constructor(private readonly c: Controller, private readonly opts: { sliders?: boolean; locks?: boolean } = { sliders: true, locks: true }) {
+  constructor(private readonly c: PlaygroundModel, private readonly opts: { sliders?: boolean; locks?: boolean } = { sliders: true, locks: true }) {
     this.body = h('tbody');
     this.more = h('button', { type: 'button', class: 'kp-btn kp-btn-small', hidden: true, onclick: () => { this.showAll = true; this.builtFor = null; this.update(); } });
     this.el = h('div', { class: 'kp-joints' },

@@ -7,7 +7,7 @@
  * previous value stays in use. Notes say when the page itself switched a layer on (obstacles) and
  * when the solver cannot work on the chain (lecture FABRIK on a slide), and what to do.
  */
-import type { Controller } from '../app/controller';
+import type { PlaygroundModel } from './model';
 import { LAYERS, OPTIONS, SOLVER_INFO, hasLayer, layerOn, type LayerKey, type OptionSpec } from '../core/ik/registry';
 import type { SolverOptions, Variant } from '../core/ik/types';
 import { h, setText, uid } from './dom';
@@ -39,7 +39,7 @@ export class ParamsPanel {
   private layers: LayerRow[] = [];
   private builtFor = '';
 
-  constructor(private readonly c: Controller) {
+  constructor(private readonly c: PlaygroundModel) {
     const id = uid('variant'), helpId = `${id}-help`;
     this.custom = h('option', { value: 'custom', text: VARIANT_TEXT.custom, disabled: true });
     this.variant = h('select', { id, class: 'kp-select', 'aria-describedby': helpId },

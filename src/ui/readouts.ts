@@ -2,11 +2,10 @@
  * The numbers over the scene: iteration, error, status (data-testid "iteration", "error", "status",
  * each holding just its value), what the status does not say (data-testid "status-detail": the
  * live-IK recovery's search, why a run stalled) and the frame time; and, in a race, a caption per
- * lane, placed clear of those badges. They follow every frame (Controller.onFrame), so they show what
+ * lane, placed clear of those badges. They follow every frame (the model's onFrame), so they show what
  * state() returns as soon as a window.playground call returns.
  */
-import type { Controller } from '../app/controller';
-import { labelOf } from './model';
+import { labelOf, type PlaygroundModel, type RunStatus } from './model';
 import { SOLVER_INFO } from '../core/ik/registry';
 import { h, setText } from './dom';
 import { fixed, num, plain, STATUS_TEXT } from './format';
@@ -27,7 +26,7 @@ export class Readouts {
   private readonly detail: HTMLElement;
   private readonly detailChip: HTMLElement;
 
-  constructor(private readonly c: Controller, opts: { frameTime?: boolean } = {}) {
+  constructor(private readonly c: PlaygroundModel, opts: { frameTime?: boolean } = {}) {
     this.iteration = h('span', { class: 'kp-readout-value', 'data-testid': 'iteration' }, '0');
     this.error = h('span', { class: 'kp-readout-value kp-sr-only', 'data-testid': 'error' }, '0');
     this.errorHuman = h('span', { class: 'kp-readout-value', 'aria-hidden': 'true' }, '0');
@@ -60,29 +59,63 @@ export class Readouts {
   }
 
   update(): void {
-    const c = this.c;
-    const sub = c.mode === 'step' && c.main?.sub ? `+${c.main.sub}` : '';
-    setText(this.iteration, `${c.iteration()}${sub}`);
-    const e = c.error();
-    setText(this.error, plain(e, 6));
-    setText(this.errorHuman, num(e, 3));
-    this.orientationChip.hidden = !c.rotations;
-    if (c.rotations) setText(this.orientation, `${fixed((c.orientationError() * 180) / Math.PI, 1)}°`);
-    const st = c.status();
-    setText(this.status, st);
-    this.status.title = STATUS_TEXT[st] ?? st;
-    this.statusChip.dataset.status = st;
-    const detail = c.statusDetail();
-    setText(this.detail, detail);
-    this.detailChip.hidden = detail === '';
-    this.statusChip.classList.toggle('kp-readout-run', st === 'fk');
-    this.el.dataset.mode = c.mode;
-    const sk = c.skeleton;
-    if (sk && c.mode === 'fk') setText(this.effector, `(${fixed(sk.effectorFrame[12], 2)}, ${fixed(sk.effectorFrame[13], 2)}, ${fixed(sk.effectorFrame[14], 2)})`);
-    setText(this.frame, c.frameMs ? c.frameMs.toFixed(1) : '–');
-    if (this.frameChip) this.frameChip.hidden = !c.frameMs;
-    setText(this.solver, c.mode === 'fk' ? 'FK' : c.race ? `Race ×${c.race.length}` : SOLVER_INFO[c.solver].iterative ? `${labelOf(c.solver)} · ${c.variant}` : labelOf(c.solver));
+    const t = readoutTexts(this.c);
+    setText(this.iteration, t.iteration);
+    setText(this.error, t.error);
+    setText(this.errorHuman, t.errorHuman);
+    this.orientationChip.hidden = t.orientation === null;
+    if (t.orientation !== null) setText(this.orientation, t.orientation);
+    setText(this.status, t.status);
+    this.status.title = STATUS_TEXT[t.status] ?? t.status;
+    this.statusChip.dataset.status = t.status;
+    setText(this.detail, t.detail);
+    this.detailChip.hidden = t.detail === '';
+    this.statusChip.classList.toggle('kp-readout-run', t.status === 'fk');
+    this.el.dataset.mode = this.c.mode;
+    if (t.effector !== null) setText(this.effector, t.effector);
+    setText(this.frame, t.frame ?? '–');
+    if (this.frameChip) this.frameChip.hidden = t.frame === null;
+    setText(this.solver, t.solver);
   }
+}
+
+/** What the readouts read from the model. */
+export type ReadoutsModel = Pick<PlaygroundModel, 'mode' | 'main' | 'iteration' | 'error' | 'rotations' | 'orientationError'
+  | 'status' | 'statusDetail' | 'skeleton' | 'frameMs' | 'race' | 'solver' | 'variant'>;
+
+/** The readouts' texts (no DOM). null: `orientation` and `frame` hide their badge, `effector` keeps the last one (FK only). */
+export interface ReadoutTexts {
+  /** the iteration, and in step-through the CCD joint updates shown into the next sweep ('3+2') */
+  iteration: string;
+  /** the error in metres: exact (data-testid "error") and for the eye */
+  error: string;
+  errorHuman: string;
+  /** pose goals: the orientation error in degrees */
+  orientation: string | null;
+  status: RunStatus;
+  detail: string;
+  effector: string | null;
+  /** the work per frame, ms, once measured */
+  frame: string | null;
+  solver: string;
+}
+
+export function readoutTexts(c: ReadoutsModel): ReadoutTexts {
+  const sub = c.mode === 'step' && c.main?.sub ? `+${c.main.sub}` : '';
+  const iteration = `${c.iteration()}${sub}`;
+  const e = c.error();
+  const sk = c.skeleton;
+  return {
+    iteration,
+    error: plain(e, 6),
+    errorHuman: num(e, 3),
+    orientation: c.rotations ? `${fixed((c.orientationError() * 180) / Math.PI, 1)}°` : null,
+    status: c.status(),
+    detail: c.statusDetail(),
+    effector: sk && c.mode === 'fk' ? `(${fixed(sk.effectorFrame[12], 2)}, ${fixed(sk.effectorFrame[13], 2)}, ${fixed(sk.effectorFrame[14], 2)})` : null,
+    frame: c.frameMs ? c.frameMs.toFixed(1) : null,
+    solver: c.mode === 'fk' ? 'FK' : c.race ? `Race ×${c.race.length}` : SOLVER_INFO[c.solver].iterative ? `${labelOf(c.solver)} · ${c.variant}` : labelOf(c.solver),
+  };
 }
 
 /**
@@ -94,7 +127,7 @@ export class LaneCaptions {
   readonly el: HTMLElement;
   private items: { root: HTMLElement; name: HTMLElement; value: HTMLElement }[] = [];
 
-  constructor(private readonly c: Controller) {
+  constructor(private readonly c: PlaygroundModel) {
     this.el = h('div', { class: 'kp-lane-captions', 'aria-hidden': 'true' });
     c.onChange(() => this.update());
     c.onFrame(() => this.update());

@@ -3,7 +3,7 @@
  * a keyboard hint, a text description of the pose (for screen readers, and visible on request), and
  * a plain message when WebGL is missing. The scene is focusable (Tab): arrows then move the target.
  */
-import type { Controller } from '../app/controller';
+import type { PlaygroundModel } from './model';
 import { h, setText, uid } from './dom';
 import { LaneCaptions, Readouts } from './readouts';
 import { MessageBanner } from './messages';
@@ -16,7 +16,7 @@ export class SceneBox {
   readonly description: HTMLElement;
   private readonly hint: HTMLElement;
 
-  constructor(private readonly c: Controller, opts: { frameTime?: boolean; label?: string; hud?: HTMLElement | null } = {}) {
+  constructor(private readonly c: PlaygroundModel, opts: { frameTime?: boolean; label?: string; hud?: HTMLElement | null } = {}) {
     this.readouts = new Readouts(c, { frameTime: opts.frameTime });
     const descId = uid('pose');
     this.description = h('p', { id: descId, class: 'kp-sr-only' });

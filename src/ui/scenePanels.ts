@@ -3,10 +3,9 @@
  * and the race set-up. Both start closed, so the playground loads them after its first frame
  * (../app/lazy.ts); the keyboard help dialog is in ./help.ts.
  */
-import type { Controller } from '../app/controller';
+import type { PlaygroundModel, RaceEntry } from './model';
 import { SOLVER_LABELS } from '../core/ik/registry';
 import { SOLVER_NAMES, type SolverName } from '../core/ik/types';
-import type { RaceEntry } from '../app/types';
 import { h, setText, uid } from './dom';
 import { parseNumber } from './urlState';
 
@@ -18,7 +17,7 @@ export class SceneOptions {
   private readonly obstacleError: HTMLElement;
   private obstacleInputs: HTMLInputElement[][] = [];
 
-  constructor(private readonly c: Controller) {
+  constructor(private readonly c: PlaygroundModel) {
     const errId = uid('obstacle-err');
     this.obstacleError = h('p', { id: errId, class: 'kp-field-error', role: 'alert' });
     this.obstacleFields = h('div', { class: 'kp-obstacles' });
@@ -95,7 +94,7 @@ export class RacePanel {
   /** each solver twice: its lecture variant against its enhanced one */
   private readonly both: HTMLInputElement;
 
-  constructor(private readonly c: Controller) {
+  constructor(private readonly c: PlaygroundModel) {
     this.button = h('button', { type: 'button', class: 'kp-btn kp-btn-small kp-btn-primary', onclick: () => this.toggle() });
     this.note = h('p', { class: 'kp-help' });
     this.both = h('input', { type: 'checkbox', onchange: () => this.update() });

@@ -5,7 +5,7 @@
  */
 import type { ChainDescription } from '../core/chain/types';
 import { validateChain } from '../core/chain/validate';
-import { MAX_PLAYGROUND_JOINTS } from '../app/chains';
+import { MAX_PLAYGROUND_JOINTS } from './chainFiles';
 
 const KEY = 'kinematics-playground/chains/v1';
 const MAX_CHAINS = 8;

@@ -2,7 +2,7 @@
  * The target(s) as numbers: x, y, z per target (metres), and for pose goals roll, pitch, yaw
  * (degrees). Typing moves the target like a drag does; bad input gets its message under the field.
  */
-import type { Controller } from '../app/controller';
+import type { PlaygroundModel } from './model';
 import { h, setText, uid } from './dom';
 import { parseNumber } from './urlState';
 
@@ -17,7 +17,7 @@ export class TargetPanel {
   private readonly selectRow: HTMLElement;
   private builtFor: unknown = null;
 
-  constructor(private readonly c: Controller) {
+  constructor(private readonly c: PlaygroundModel) {
     const errId = uid('target-err');
     this.error = h('p', { id: errId, class: 'kp-field-error', role: 'alert' });
     const selId = uid('target');

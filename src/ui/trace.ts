@@ -2,7 +2,7 @@
  * The iteration's trace as a table: for CCD one row per joint update (joint, the turn the plain rule
  * asked for, the turn applied, and what clamped it); for the other solvers the step's scalars.
  */
-import type { Controller } from '../app/controller';
+import type { PlaygroundModel } from './model';
 import { h } from './dom';
 import { deg, fixed, num } from './format';
 
@@ -10,7 +10,7 @@ export class TracePanel {
   readonly el: HTMLElement;
   private lastKey = '';
 
-  constructor(private readonly c: Controller) {
+  constructor(private readonly c: PlaygroundModel) {
     this.el = h('div', { class: 'kp-trace' });
     c.onChange(() => this.update());
     this.update();

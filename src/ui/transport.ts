@@ -4,8 +4,7 @@
  * which reads "Pause" while playing — …), as the scripting interface documents. Step is disabled
  * once the run shown has converged.
  */
-import type { Controller } from '../app/controller';
-import { SPEEDS } from './model';
+import { SPEEDS, type PlaygroundModel } from './model';
 import { h, iconButton, setButtonLabel, setText, uid } from './dom';
 
 export class Transport {
@@ -20,7 +19,7 @@ export class Transport {
   private readonly scrubOut: HTMLOutputElement;
   private readonly playIcon: HTMLElement;
 
-  constructor(private readonly c: Controller, opts: { compact?: boolean; onAction?: (what: string) => void } = {}) {
+  constructor(private readonly c: PlaygroundModel, opts: { compact?: boolean; onAction?: (what: string) => void } = {}) {
     const act = (what: string, fn: () => void) => () => { fn(); opts.onAction?.(what); };
     this.back = iconButton('back', 'Step back', act('back', () => c.stepBack()), { 'aria-keyshortcuts': 'ArrowLeft' });
     this.sub = iconButton('sub', 'Sub-step', act('sub', () => c.subStep()), { 'aria-keyshortcuts': '.' });
@@ -43,7 +42,7 @@ export class Transport {
       ),
     );
     c.onChange(() => this.update());
-    // at once (Controller.onFrame): Step is enabled as soon as a converged run's target moves
+    // at once (the model's onFrame): Step is enabled as soon as a converged run's target moves
     c.onFrame(() => this.updateStep());
     this.update();
   }

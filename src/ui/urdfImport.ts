@@ -6,7 +6,7 @@
  */
 import type { ChainDescription } from '../core/chain/types';
 import { formatErrors, validateChain } from '../core/chain/validate';
-import { checkSize, siteRoot } from '../app/chains';
+import { checkSize, siteRoot } from './chainFiles';
 import { h } from './dom';
 import '../styles/import.css';
 

@@ -9,9 +9,8 @@
 import type { ChainDescription } from '../core/chain/types';
 import { SOLVER_NAMES, type SolverName } from '../core/ik/types';
 import { OPTIONS, type OptionSpec } from '../core/ik/registry';
-import type { Mode, PageVariant, RaceEntry, Vec3 } from '../app/types';
-import { MODES } from '../app/types';
-import { checkRace } from '../app/race';
+import { MODES, type Mode, type PageVariant, type RaceEntry, type Vec3 } from './model';
+import { checkRace } from './race';
 import { ITERATIONS_PER_FRAME, PAGE_OPTION_KEYS, checkParam } from './params';
 import type { CameraState } from '../view/viewport';
 
