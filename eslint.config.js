@@ -11,9 +11,23 @@ const noBuild = {
   message: 'Only build-time code imports src/lessons/build (the vite plugin, tests, bench, scripts): the page must not (docs/ARCHITECTURE.md).',
 };
 
-/** The ui layer's messages (its rule is below, after the view's). */
-const uiOnly = 'src/ui imports only src/core, the view (src/view/palette.ts; other view modules for types only), stylesheets and itself; never src/app: a panel receives a PlaygroundModel (src/ui/model.ts; docs/ARCHITECTURE.md).';
-const uiViewTypes = 'src/ui imports from the view only its palette, and types (docs/ARCHITECTURE.md).';
+/**
+ * The ui layer's rule for the files `files`: `refused` matches every import they may not make, `viewTypes`
+ * the view modules (all but the palette) they may import types from only.
+ */
+function uiImports(files, refused, viewTypes) {
+  return {
+    files,
+    rules: {
+      '@typescript-eslint/no-restricted-imports': ['error', {
+        patterns: [
+          { regex: refused, message: 'src/ui imports only src/core, the view (src/view/palette.ts; other view modules for types only), stylesheets and itself; never src/app: a panel receives a PlaygroundModel (src/ui/model.ts; docs/ARCHITECTURE.md).' },
+          { regex: viewTypes, allowTypeImports: true, message: 'src/ui imports from the view only its palette, and types (docs/ARCHITECTURE.md).' },
+        ],
+      }],
+    },
+  };
+}
 
 export default tseslint.config(
   { ignores: ['dist/**', 'node_modules/**', 'learn/**', 'test-results/**', 'playwright-report/**', 'bench/results/**'] },
@@ -78,29 +92,9 @@ export default tseslint.config(
       }],
     },
   },
-  {
-    // The panels (src/ui) import only the core, the view's palette (and the view's other modules for their
-    // types), stylesheets and src/ui itself; never the app: they receive a PlaygroundModel (src/ui/model.ts).
-    files: ['src/ui/*.ts'],
-    rules: {
-      '@typescript-eslint/no-restricted-imports': ['error', {
-        patterns: [
-          { regex: '^(?!\\./|\\.\\./(core|view)/|\\.\\./styles/[\\w-]+\\.css$)', message: uiOnly },
-          { regex: '^\\.\\./view/(?!palette$)', allowTypeImports: true, message: uiViewTypes },
-        ],
-      }],
-    },
-  },
-  {
-    // the same rule one folder down (src/ui/kit): `../` is src/ui itself
-    files: ['src/ui/*/*.ts'],
-    rules: {
-      '@typescript-eslint/no-restricted-imports': ['error', {
-        patterns: [
-          { regex: '^(?!\\./|\\.\\./(?!\\.\\./)|\\.\\./\\.\\./(core|view)/)', message: uiOnly },
-          { regex: '^\\.\\./\\.\\./view/(?!palette$)', allowTypeImports: true, message: uiViewTypes },
-        ],
-      }],
-    },
-  },
+  // The panels (src/ui) import only the core, the view's palette (and the view's other modules for their
+  // types), stylesheets and src/ui itself; never the app: they receive a PlaygroundModel (src/ui/model.ts).
+  uiImports(['src/ui/*.ts'], '^(?!\\./|\\.\\./(core|view)/|\\.\\./styles/[\\w-]+\\.css$)', '^\\.\\./view/(?!palette$)'),
+  // the same rule one folder down (src/ui/kit), where `../` is src/ui itself
+  uiImports(['src/ui/*/*.ts'], '^(?!\\./|\\.\\./(?!\\.\\./)|\\.\\./\\.\\./(core|view)/)', '^\\.\\./\\.\\./view/(?!palette$)'),
 );
