@@ -500,6 +500,19 @@ export function createSvdWorkspace(m: number, n: number, maxSweeps = 60): SvdWor
 }
 
 /**
+ * A plane (Jacobi) rotation of two stored columns x = A[xo..xo+len), y = A[yo..yo+len):
+ * [x y] ← [x y]·[c s; −s c], i.e. x ← c·x − s·y, y ← s·x + c·y [GVL §8.5]. For the sweeps of svd.
+ */
+function rotatePair(A: Float64Array, xo: number, yo: number, len: number, c: number, s: number): void {
+  for (let k = 0; k < len; k++) {
+    const x = A[xo + k];
+    const y = A[yo + k];
+    A[xo + k] = c * x - s * y;
+    A[yo + k] = s * x + c * y;
+  }
+}
+
+/**
  * Thin SVD J = U·diag(σ)·Vᵀ of the m×n row-major matrix J, written into `ws` (made by
  * `createSvdWorkspace(m, n)`) and returned. `J` is not modified. No allocation.
  *
@@ -628,22 +641,9 @@ export function svd(J: Float64Array, m: number, n: number, ws: SvdWorkspace): Sv
         if (d < 0) t = -t;
         const cs = Math.sqrt((rho + ad) / (2 * rho));
         const sn = cs * t;
-        // [wᵢ wⱼ] ← [wᵢ wⱼ]·[c s; −s c]: wᵢ ← c·wᵢ − s·wⱼ,  wⱼ ← s·wᵢ + c·wⱼ.
-        for (let k = 0; k < p; k++) {
-          const x = W[oi + k];
-          const y = W[oj + k];
-          W[oi + k] = cs * x - sn * y;
-          W[oj + k] = sn * x + cs * y;
-        }
-        // The same rotation on the columns of R (so A·R = W stays true).
-        const ri = i * q;
-        const rj = j * q;
-        for (let k = 0; k < q; k++) {
-          const x = R[ri + k];
-          const y = R[rj + k];
-          R[ri + k] = cs * x - sn * y;
-          R[rj + k] = sn * x + cs * y;
-        }
+        // [wᵢ wⱼ] ← [wᵢ wⱼ]·[c s; −s c], then the same rotation on the columns of R (so A·R = W stays true).
+        rotatePair(W, oi, oj, p, cs, sn);
+        rotatePair(R, i * q, j * q, q, cs, sn);
       }
     }
     if (rotations === 0) converged = true;
@@ -797,14 +797,8 @@ export function pseudoInverseApplyIn(out: Float64Array, svd: SvdWorkspace, e: Fl
       coef[c] = 0;
     }
   }
-  // out = Σ_c coef_c vᶜ, i.e. out_j = Σ_c V_jc coef_c.
-  for (let j = 0; j < n; j++) {
-    const rj = j * r;
-    let s = 0;
-    for (let c = 0; c < r; c++) s += V[rj + c] * coef[c];
-    out[j] = s;
-  }
-  return out;
+  // out = Σ_c coef_c vᶜ, i.e. out_j = Σ_c V_jc coef_c: out = V·coef, V n×r.
+  return mulJ(out, V, coef, n, r);
 }
 
 /**
