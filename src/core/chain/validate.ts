@@ -356,6 +356,14 @@ function checkName(v: unknown): string | null {
   return null;
 }
 
+/** The "name" of a joint or effector object, or undefined after reporting it missing (with `hint`) or not a valid name. */
+function checkNameField(r: Reporter, raw: Record<string, unknown>, where: Where, hint: string): string | undefined {
+  if (!has(raw, 'name')) { r.report(where, 'name', `is missing; ${hint}`); return undefined; }
+  const problem = checkName(raw.name);
+  if (problem) { r.report(where, 'name', problem); return undefined; }
+  return raw.name as string;
+}
+
 function checkJoint(r: Reporter, raw: unknown, i: number, info: { name?: string; parent?: string | null }): JointDescription | null {
   if (!isPlainObject(raw)) {
     r.report({ kind: 'joint', index: i }, '', `must be an object with "name", "parent", "type", "origin" and "axis"; got ${describe(raw)}`);
@@ -364,14 +372,7 @@ function checkJoint(r: Reporter, raw: unknown, i: number, info: { name?: string;
   const before = r.errors.length;
 
   // name (first, so the other messages can use it)
-  let name: string | undefined;
-  const nameWhere: Where = { kind: 'joint', index: i };
-  if (!has(raw, 'name')) r.report(nameWhere, 'name', 'is missing; every joint needs a unique name, e.g. "name": "elbow"');
-  else {
-    const problem = checkName(raw.name);
-    if (problem) r.report(nameWhere, 'name', problem);
-    else name = raw.name as string;
-  }
+  const name = checkNameField(r, raw, { kind: 'joint', index: i }, 'every joint needs a unique name, e.g. "name": "elbow"');
   info.name = name;
   const w: Where = { kind: 'joint', index: i, name };
 
@@ -628,14 +629,7 @@ function checkEffector(
     return null;
   }
   const before = r.errors.length;
-  let name: string | undefined;
-  const nameWhere: Where = { kind: 'effector', index: k };
-  if (!has(raw, 'name')) r.report(nameWhere, 'name', 'is missing; every effector needs a unique name, e.g. "name": "tip"');
-  else {
-    const problem = checkName(raw.name);
-    if (problem) r.report(nameWhere, 'name', problem);
-    else name = raw.name as string;
-  }
+  const name = checkNameField(r, raw, { kind: 'effector', index: k }, 'every effector needs a unique name, e.g. "name": "tip"');
   const w: Where = { kind: 'effector', index: k, name };
   if (name !== undefined) {
     const first = effectorIndexByName.get(name);
