@@ -18,10 +18,23 @@ import { parseAttributes } from '../attributes';
 import { twoLinkSolutionCount } from '../model/twoLink';
 import { angleOut, num, nums, pick } from './answerArgs';
 import type { ChainLibrary } from './chains';
-import { AnswerError, type Computation } from './answerTypes';
+import { AnswerError, type Args, type Computation } from './answerTypes';
+import type { Skeleton } from '../../core/chain/skeleton';
 import { SOLVER_COMPUTATIONS } from './answersSolvers';
 
 export { AnswerError };
+
+/** The answer's preset chain (chain=, default planar2) with its joint variables set to q=. */
+function presetAt(args: Args, chains: ChainLibrary): Skeleton {
+  const sk = chains.skeleton(args.chain ?? 'planar2');
+  sk.setQ(nums(args, 'q'));
+  return sk;
+}
+
+/** The analytic position Jacobian of the first effector: 3 × dof, rows x, y, z. */
+function positionJacobian(sk: Skeleton): Float64Array {
+  return analyticJacobian(sk, [0], 3, new Float64Array(3 * sk.dof));
+}
 
 const COMPUTATIONS: Record<string, Computation> = {
   suvat: {
@@ -75,8 +88,7 @@ const COMPUTATIONS: Record<string, Computation> = {
   fk: {
     summary: 'forward kinematics on a preset: chain= q="…" out=x|y|z (the first effector) [joint=<name>: that joint’s origin instead]',
     run: (args, chains) => {
-      const sk = chains.skeleton(args.chain ?? 'planar2');
-      sk.setQ(nums(args, 'q'));
+      const sk = presetAt(args, chains);
       const axis = { x: 0, y: 1, z: 2 }[args.out as 'x' | 'y' | 'z'];
       if (axis === undefined) throw new AnswerError('out must be x, y or z');
       if (args.joint) {
@@ -156,9 +168,8 @@ const COMPUTATIONS: Record<string, Computation> = {
   jacobian: {
     summary: 'an entry of the analytic position Jacobian: chain= q="…" row=0|1|2 (x, y, z) col=<variable index from 0>',
     run: (args, chains) => {
-      const sk = chains.skeleton(args.chain ?? 'planar2');
-      sk.setQ(nums(args, 'q'));
-      const J = analyticJacobian(sk, [0], 3, new Float64Array(3 * sk.dof));
+      const sk = presetAt(args, chains);
+      const J = positionJacobian(sk);
       const row = num(args, 'row'), col = num(args, 'col');
       if (!(row >= 0 && row < 3 && col >= 0 && col < sk.dof)) throw new AnswerError(`row must be 0–2 and col 0–${sk.dof - 1}`);
       return J[row * sk.dof + col];
@@ -167,9 +178,8 @@ const COMPUTATIONS: Record<string, Computation> = {
   singular: {
     summary: 'singular values of the planar (x, y) Jacobian, or Yoshikawa’s manipulability: chain= q="…" out=sigma1|sigma2|w',
     run: (args, chains) => {
-      const sk = chains.skeleton(args.chain ?? 'planar2');
-      sk.setQ(nums(args, 'q'));
-      const J3 = analyticJacobian(sk, [0], 3, new Float64Array(3 * sk.dof));
+      const sk = presetAt(args, chains);
+      const J3 = positionJacobian(sk);
       const J2 = J3.subarray(0, 2 * sk.dof);
       const ws = createSvdWorkspace(2, sk.dof);
       const result = svd(J2, 2, sk.dof, ws);

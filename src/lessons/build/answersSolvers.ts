@@ -48,6 +48,15 @@ function runSolver(args: Args, chains: ChainLibrary) {
   return { sk: problem.skeleton, result };
 }
 
+/** An answer's problem and its solver (solver=, default CCD) ready to step: options from the arguments, a workspace for them. */
+function readySolver(args: Args, chains: ChainLibrary, name = args.solver ?? 'ccd') {
+  const problem = problemOf(args, chains);
+  const solver = solverNamed(name);
+  const options = withDefaults(solverOptions(args));
+  const ws = solver.createWorkspace(problem, options);
+  return { problem, solver, options, ws };
+}
+
 /** A joint moving less than this in an iteration (radians, or metres for a slide) counts as still. */
 const STILL = 1e-3;
 
@@ -58,10 +67,7 @@ const STILL = 1e-3;
  * even when its error does not change.
  */
 function lastMove(args: Args, chains: ChainLibrary, iterations: number): number {
-  const problem = problemOf(args, chains);
-  const solver = solverNamed(args.solver ?? 'ccd');
-  const options = withDefaults(solverOptions(args));
-  const ws = solver.createWorkspace(problem, options);
+  const { problem, solver, options, ws } = readySolver(args, chains);
   const sk = problem.skeleton;
   const before = Float64Array.from(sk.q);
   let last = 0;
@@ -160,10 +166,7 @@ export const SOLVER_COMPUTATIONS: Record<string, Computation> = {
   moves: {
     summary: 'whether a solver moves the joints at all: chain= q= target= solver= [options] iterations=N (default 30) → "moves" (some joint changes by more than 1e-9 in N iterations) or "stays"',
     run: (args, chains) => {
-      const problem = problemOf(args, chains);
-      const solver = solverNamed(args.solver ?? 'ccd');
-      const options = withDefaults(solverOptions(args));
-      const ws = solver.createWorkspace(problem, options);
+      const { problem, solver, options, ws } = readySolver(args, chains);
       const start = Float64Array.from(problem.skeleton.q);
       const iterations = args.iterations ? num(args, 'iterations') : 30;
       for (let i = 0; i < iterations; i++) solver.step(problem, ws, options);
@@ -173,10 +176,7 @@ export const SOLVER_COMPUTATIONS: Record<string, Computation> = {
   'error-rises': {
     summary: 'whether a solver’s error ever goes up from one iteration to the next: chain= q= target= solver= [options] iterations=N (default 30) → "rises" or "never"',
     run: (args, chains) => {
-      const problem = problemOf(args, chains);
-      const solver = solverNamed(args.solver ?? 'ccd');
-      const options = withDefaults(solverOptions(args));
-      const ws = solver.createWorkspace(problem, options);
+      const { problem, solver, options, ws } = readySolver(args, chains);
       const iterations = args.iterations ? num(args, 'iterations') : 30;
       for (let i = 0; i < iterations; i++) {
         const trace = solver.step(problem, ws, options);
@@ -188,10 +188,8 @@ export const SOLVER_COMPUTATIONS: Record<string, Computation> = {
   'first-sweep': {
     summary: 'the joint that turns the most (or the least) in CCD’s first sweep: chain= q= target= [options] out=most|least → that joint’s name',
     run: (args, chains) => {
-      const problem = problemOf(args, chains);
-      const solver = solverNamed('ccd');
-      const options = withDefaults(solverOptions(args));
-      const trace = solver.step(problem, solver.createWorkspace(problem, options), options);
+      const { problem, solver, options, ws } = readySolver(args, chains, 'ccd');
+      const trace = solver.step(problem, ws, options);
       const turns = trace.substeps ?? [];
       if (turns.length === 0) throw new AnswerError('the sweep turned no joint');
       const sorted = [...turns].sort((x, y) => Math.abs(y.angle) - Math.abs(x.angle));

@@ -68,49 +68,58 @@ function siteFooter(): string {
 export function lessonPage(lesson: CompiledLesson, index: number, all: CompiledLesson[]): string {
   const prev = all[index - 1];
   const next = all[index + 1];
-  const toc = lesson.headings.filter((h) => h.level === 2)
-    .map((h) => `<li><a href="#${escapeHtml(h.id)}">${escapeHtml(h.text)}</a></li>`).join('\n');
   const pager = `<nav class="pager" aria-label="Previous and next lesson">
 ${prev ? `<a class="pager-prev" rel="prev" href="./${prev.slug}.html"><span class="pager-dir">Previous</span> <span class="pager-title">${index}. ${escapeHtml(prev.title)}</span></a>` : `<a class="pager-prev" href="./index.html"><span class="pager-dir">All lessons</span> <span class="pager-title">Index</span></a>`}
 ${next ? `<a class="pager-next" rel="next" href="./${next.slug}.html"><span class="pager-dir">Next</span> <span class="pager-title">${index + 2}. ${escapeHtml(next.title)}</span></a>` : `<a class="pager-next" href="./index.html"><span class="pager-dir">Done</span> <span class="pager-title">Back to the index</span></a>`}
 </nav>`;
-  return `${head(`${index + 1}. ${lesson.title} · ${SITE_TITLE}`, lesson.summary)}
-<body class="lesson-page" data-lesson="${escapeHtml(lesson.slug)}" data-exercises="${jsonAttribute(lesson.exercises.map((e) => e.id))}">
-${siteHeader('lesson')}
-<div class="layout">
-<nav class="toc" aria-label="On this page">
-<details class="toc-details" open><summary>On this page</summary>
-<ol>
-${toc}
-</ol>
-</details>
-</nav>
-<main id="content" class="lesson-main">
-<article class="lesson">
-<header class="lesson-header">
-<p class="lesson-number">Lesson ${index + 1} of ${all.length}</p>
-<h1>${escapeHtml(lesson.title)}</h1>
-<p class="lesson-summary">${escapeHtml(lesson.summary)}</p>
-${lesson.exercises.length ? `<p class="lesson-progress" data-progress-for="${escapeHtml(lesson.slug)}" data-exercises="${jsonAttribute(lesson.exercises.map((e) => e.id))}"></p>` : ''}
-</header>
-${lesson.html}
-</article>
-${pager}
-</main>
-</div>
-${siteFooter()}
-</body>
-</html>
-`;
+  const progress = lesson.exercises.length ? `<p class="lesson-progress" data-progress-for="${escapeHtml(lesson.slug)}" data-exercises="${jsonAttribute(lesson.exercises.map((e) => e.id))}"></p>` : '';
+  return articlePage(lesson, {
+    documentTitle: `${index + 1}. ${lesson.title} · ${SITE_TITLE}`,
+    bodyClass: 'lesson-page',
+    dataLesson: lesson.slug,
+    number: `Lesson ${index + 1} of ${all.length}`,
+    afterSummary: `${progress}\n`,
+    pager,
+  });
 }
 
 /** The teachers' page: the class plan, in the lessons' layout, linked from the index (not numbered). */
 export function teacherPage(page: CompiledLesson, all: CompiledLesson[]): string {
+  const first = all[0];
+  return articlePage(page, {
+    documentTitle: `${page.title} · ${SITE_TITLE}`,
+    bodyClass: 'lesson-page teacher-page',
+    dataLesson: 'teacher',
+    number: 'For teachers',
+    afterSummary: '',
+    pager: `<nav class="pager" aria-label="The lessons">
+<a class="pager-prev" href="./index.html"><span class="pager-dir">All lessons</span> <span class="pager-title">Index</span></a>
+${first ? `<a class="pager-next" href="./${first.slug}.html"><span class="pager-dir">Start</span> <span class="pager-title">1. ${escapeHtml(first.title)}</span></a>` : ''}
+</nav>`,
+  });
+}
+
+/** What a lesson page and the teachers' page put around the same layout (table of contents, article, pager). */
+interface ArticleFrame {
+  /** the document's <title> */
+  documentTitle: string;
+  bodyClass: string;
+  /** the body's data-lesson (the lesson's slug, or "teacher") */
+  dataLesson: string;
+  /** the line above the title, e.g. "Lesson 2 of 9" */
+  number: string;
+  /** lines between the summary and the end of the header, each ending in a newline ('': none) */
+  afterSummary: string;
+  /** the pager's <nav> below the article */
+  pager: string;
+}
+
+/** A compiled page in the lessons' layout: site header, "On this page" contents of its h2s, the article, the pager, the footer. */
+function articlePage(page: CompiledLesson, frame: ArticleFrame): string {
   const toc = page.headings.filter((h) => h.level === 2)
     .map((h) => `<li><a href="#${escapeHtml(h.id)}">${escapeHtml(h.text)}</a></li>`).join('\n');
-  const first = all[0];
-  return `${head(`${page.title} · ${SITE_TITLE}`, page.summary)}
-<body class="lesson-page teacher-page" data-lesson="teacher" data-exercises="${jsonAttribute(page.exercises.map((e) => e.id))}">
+  return `${head(frame.documentTitle, page.summary)}
+<body class="${frame.bodyClass}" data-lesson="${escapeHtml(frame.dataLesson)}" data-exercises="${jsonAttribute(page.exercises.map((e) => e.id))}">
 ${siteHeader('lesson')}
 <div class="layout">
 <nav class="toc" aria-label="On this page">
@@ -123,16 +132,13 @@ ${toc}
 <main id="content" class="lesson-main">
 <article class="lesson">
 <header class="lesson-header">
-<p class="lesson-number">For teachers</p>
+<p class="lesson-number">${frame.number}</p>
 <h1>${escapeHtml(page.title)}</h1>
 <p class="lesson-summary">${escapeHtml(page.summary)}</p>
-</header>
+${frame.afterSummary}</header>
 ${page.html}
 </article>
-<nav class="pager" aria-label="The lessons">
-<a class="pager-prev" href="./index.html"><span class="pager-dir">All lessons</span> <span class="pager-title">Index</span></a>
-${first ? `<a class="pager-next" href="./${first.slug}.html"><span class="pager-dir">Start</span> <span class="pager-title">1. ${escapeHtml(first.title)}</span></a>` : ''}
-</nav>
+${frame.pager}
 </main>
 </div>
 ${siteFooter()}
