@@ -34,32 +34,7 @@ export function writeSegmentFrom(out: Float32Array, o: number, S: Float64Array):
   const dx = S[3] - ax, dy = S[4] - ay, dz = S[5] - az;
   const len = Math.sqrt(dx * dx + dy * dy + dz * dz);
   if (!(len > 1e-12) || !Number.isFinite(len)) { hideInstance(out, o); return; }
-  const yx = dx / len, yy = dy / len, yz = dz / len;
-  // a unit vector not parallel to y, then x = normalise(h × y), z = x × y
-  const hy = 0;
-  let hx = 0, hz = 1;
-  if (Math.abs(yz) > 0.9) { hx = 1; hz = 0; }
-  let xx = hy * yz - hz * yy, xy = hz * yx - hx * yz, xz = hx * yy - hy * yx;
-  const xl = Math.sqrt(xx * xx + xy * xy + xz * xz);
-  xx /= xl; xy /= xl; xz /= xl;
-  const zx = xy * yz - xz * yy, zy = xz * yx - xx * yz, zz = xx * yy - xy * yx;
-  out[o] = xx * r; out[o + 1] = xy * r; out[o + 2] = xz * r; out[o + 3] = 0;
-  out[o + 4] = dx; out[o + 5] = dy; out[o + 6] = dz; out[o + 7] = 0;
-  out[o + 8] = zx * r; out[o + 9] = zy * r; out[o + 10] = zz * r; out[o + 11] = 0;
-  out[o + 12] = ax; out[o + 13] = ay; out[o + 14] = az; out[o + 15] = 1;
-}
-
-/**
- * writeSegment from the origin of frame A[ai..ai+16) to the origin of frame B[bi..bi+16) (the core's
- * world frames). Reading the points here, rather than passing six numbers, matters per frame: a
- * call that is not inlined boxes each floating-point argument (a heap allocation per number).
- */
-export function writeSegmentBetween(out: Float32Array, o: number, A: Float64Array, ai: number, B: Float64Array, bi: number, r: number): void {
-  const ax = A[ai + 12], ay = A[ai + 13], az = A[ai + 14];
-  const dx = B[bi + 12] - ax, dy = B[bi + 13] - ay, dz = B[bi + 14] - az;
-  const len = Math.sqrt(dx * dx + dy * dy + dz * dz);
-  if (!(len > 1e-12) || !Number.isFinite(len)) { hideInstance(out, o); return; }
-  // as writeSegmentFrom: x = normalise(h × y) with h = z (or x when y is near z), z = x × y
+  // y = the unit direction; x = normalise(h × y) with h = z, or x when y is near z; z = x × y
   const yx = dx / len, yy = dy / len, yz = dz / len;
   const near = Math.abs(yz) > 0.9;
   let xx = near ? 0 : -yy, xy = near ? -yz : yx, xz = near ? yy : 0;
@@ -70,6 +45,22 @@ export function writeSegmentBetween(out: Float32Array, o: number, A: Float64Arra
   out[o + 4] = dx; out[o + 5] = dy; out[o + 6] = dz; out[o + 7] = 0;
   out[o + 8] = zx * r; out[o + 9] = zy * r; out[o + 10] = zz * r; out[o + 11] = 0;
   out[o + 12] = ax; out[o + 13] = ay; out[o + 14] = az; out[o + 15] = 1;
+}
+
+/** writeSegmentBetween's segment, as writeSegmentFrom reads it. */
+const between = new Float64Array(7);
+
+/**
+ * writeSegmentFrom from the origin of frame A[ai..ai+16) to the origin of frame B[bi..bi+16) (the
+ * core's world frames). Reading the points here, rather than passing six numbers, matters per frame:
+ * a call that is not inlined boxes each floating-point argument (a heap allocation per number).
+ */
+export function writeSegmentBetween(out: Float32Array, o: number, A: Float64Array, ai: number, B: Float64Array, bi: number, r: number): void {
+  const S = between;
+  S[0] = A[ai + 12]; S[1] = A[ai + 13]; S[2] = A[ai + 14];
+  S[3] = B[bi + 12]; S[4] = B[bi + 13]; S[5] = B[bi + 14];
+  S[6] = r;
+  writeSegmentFrom(out, o, S);
 }
 
 /** A uniformly scaled translation (a sphere or dot of radius r at (x, y, z)). */
