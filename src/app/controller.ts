@@ -12,58 +12,28 @@
  */
 import { Skeleton } from '../core/chain/skeleton';
 import type { ChainDescription } from '../core/chain/types';
-import { defaultObstacles, defaultPoses, isPlanar } from '../core/chain/defaults';
+import { defaultObstacles } from '../core/chain/defaults';
 import { rotationFromRpy, rpyFromRotation } from '../core/math/transform';
 import { analyticSupport } from '../core/ik/analytic';
 import { maxOrientationError } from '../core/ik/goals';
 import { SOLVER_NAMES, type Obstacle, type SolverName, type SolverOptions, type StepTrace, type Variant } from '../core/ik/types';
 import { LAYERS, LAYER_KEYS, SOLVER_INFO, VARIANTS, hasLayer, lectureStep, presetOptions, variantOf, type LayerKey } from '../core/ik/registry';
 import { withDefaults } from '../core/ik/solve';
-import { IkSession, MAX_RECORDED } from './session';
+import { IkSession } from './session';
 import { checkRace, parseRaceEntry } from './race';
 import { isPreset, loadPreset, checkSize, errorMessage } from './chains';
 import type { Mode, PageVariant, PlaygroundState, RaceEntry, RunStatus, Vec3 } from './types';
 import { checkOptions, ITERATIONS_PER_FRAME_DEFAULT } from '../ui/params';
 import type { Message, MessageKind, ShowOptions } from '../ui/model';
+import { FrameLoop, isActive } from './frameLoop';
+import {
+  capitalise, checkConfig, coordinateBound, describeValue, describeVec, formatNum, reachOf, replayLink, rpyList, tidyOptions, withoutLayers,
+  type LoadConfig,
+} from './configuration';
 import { createLane, displayScales, frameCamera, rebuildScenes, syncScene, updateEllipsoid, type Lane } from './sceneSync';
-import { Viewport, type CameraState, type DragPhase, type GizmoMode } from '../view/viewport';
+import { Viewport, type DragPhase, type GizmoMode } from '../view/viewport';
 import type { Surface } from '../view/surface';
 import { PALETTES, type ThemeName } from '../view/palette';
-
-/** Everything a playground can be loaded with (a link, a widget config, a script). */
-export interface LoadConfig {
-  chain?: string;
-  /** an imported or edited chain (validated), shown as 'imported:<name>' */
-  chainData?: ChainDescription;
-  solver?: SolverName;
-  mode?: Mode;
-  q?: number[];
-  target?: Vec3;
-  targets?: Vec3[];
-  rpy?: Vec3[] | null;
-  iteration?: number;
-  sub?: number;
-  /**
-   * 'lecture' or 'enhanced': the layers go back to that variant's preset (registry.ts), then
-   * `options` apply over it. Without it, the page keeps its variant.
-   */
-  variant?: Variant;
-  options?: Partial<SolverOptions> & { iterationsPerFrame?: number };
-  locked?: number[];
-  obstacles?: boolean;
-  /** the obstacle spheres themselves (moved by a student); implies `obstacles: true` */
-  obstacleList?: { center: Vec3; radius: number }[];
-  /** two to four entries: a solver ('ccd', runs the page's variant) or a solver and a variant ('ccd:enhanced') */
-  race?: RaceEntry[] | null;
-  camera?: CameraState | null;
-}
-
-/**
- * A frame's own work in live IK (solving and updating the scene, not three.js's drawing), ms: 1 ms
- * under the 8 ms a frame may take, for the loop's own overhead and the spread of one iteration's time
- * (the solving stops before an iteration that would overrun, judging by the frame's earlier ones).
- */
-export const FRAME_BUDGET_MS = 7;
 
 export class Controller {
   readonly viewport: Viewport | null;
@@ -96,38 +66,24 @@ export class Controller {
   speed = 8;
   show: ShowOptions = { axes: false, columns: true, ellipsoid: true, trail: true, overlays: true };
   theme: ThemeName = 'light';
-  /** work per frame (solve + sync + draw), ms, smoothed */
-  frameMs = 0;
-  /** how many times the scene was drawn (it is drawn only when something changed) */
-  renderCount = 0;
-  /** frames that updated the scene without drawing it (advanceFrames with draw = false) */
-  private syncCount = 0;
   /** how many targets the chain has (one per effector) */
   goalCount = 1;
   loading: Promise<void> = Promise.resolve();
   private loadToken = 0;
   private columnScale = 1;
   private ellipsoidScale = 1;
-  private dirty = true;
-  private renderDirty = true;
-  private pending = false;
-  private lastNotify = 0;
-  private acc = 0;
-  private lastTime = 0;
-  private raf = 0;
   visible = true;
-  private readonly listeners = new Set<() => void>();
-  private readonly frameListeners = new Set<() => void>();
-  /** the time updating the scene takes (sync), ms, smoothed: live IK's solving gets the rest of the frame */
-  private syncMs = 0;
-  private syncSamples = 0;
+  /** the frame loop (frameLoop.ts): solving within a budget, the scene sync, the panels' notifications */
+  private readonly loop: FrameLoop;
   private readonly messageListeners = new Set<(m: Message) => void>();
   private destroyed = false;
 
   constructor(surface: Surface | null, private readonly interactive = true) {
+    // first: the viewport's constructor already asks for a redraw
+    this.loop = new FrameLoop(this, () => syncScene(this));
     this.viewport = surface && surface.ok
       ? new Viewport(surface, PALETTES[this.theme], {
-        invalidate: () => { this.renderDirty = true; },
+        invalidate: () => { this.loop.renderDirty = true; },
         onCamera: () => this.changed(false),
         onDrag: (goal, x, y, z, phase) => this.dragTarget(goal, x, y, z, phase),
         onRotate: (goal, R, phase) => this.rotateTarget(goal, R, phase),
@@ -136,16 +92,19 @@ export class Controller {
         onSelect: () => this.changed(true),
       })
       : null;
-    this.lastTime = performance.now();
-    this.raf = requestAnimationFrame(this.tick);
   }
+
+  /** work per frame (solve + sync + draw), ms, smoothed */
+  get frameMs(): number { return this.loop.frameMs; }
+  /** how many times the scene was drawn (it is drawn only when something changed) */
+  get renderCount(): number { return this.loop.renderCount; }
 
   // ───────────────────────────── events ─────────────────────────────
 
   /** Called when something a panel shows has changed (throttled while running). Returns an unsubscribe. */
-  onChange(fn: () => void): () => void { this.listeners.add(fn); return () => this.listeners.delete(fn); }
+  onChange(fn: () => void): () => void { const l = this.loop.listeners; l.add(fn); return () => l.delete(fn); }
   /** Called at every change and after every frame that changed the state when onChange is not (it is throttled), so that cheap readouts and controls stay current; listeners of both see every state. */
-  onFrame(fn: () => void): () => void { this.frameListeners.add(fn); return () => this.frameListeners.delete(fn); }
+  onFrame(fn: () => void): () => void { const l = this.loop.frameListeners; l.add(fn); return () => l.delete(fn); }
   onMessage(fn: (m: Message) => void): () => void { this.messageListeners.add(fn); return () => this.messageListeners.delete(fn); }
   message(text: string, kind: MessageKind = 'error'): void { for (const fn of this.messageListeners) fn({ text, kind }); }
 
@@ -153,12 +112,7 @@ export class Controller {
    * Marks the state changed (`scene`: also redraw). The cheap widgets (onFrame: the readouts, the
    * Step button's state) follow at once, the other panels with the next frame.
    */
-  changed(scene = true): void {
-    if (scene) this.dirty = true;
-    this.renderDirty = true;
-    this.pending = true;
-    for (const fn of this.frameListeners) fn();
-  }
+  changed(scene = true): void { this.loop.changed(scene); }
 
   get main(): IkSession | null { return this.lanes[0]?.session ?? null; }
   get skeleton(): Skeleton | null { return this.main?.skeleton ?? null; }
@@ -169,11 +123,6 @@ export class Controller {
     if (this.mode !== 'ik') return false;
     // live IK goes on until every target is reached (a stalled run still applies its rule)
     for (let i = 0; i < this.lanes.length; i++) if (this.lanes[i].session.liveStatus() !== 'converged') return true;
-    return false;
-  }
-
-  private anyActive(): boolean {
-    for (let i = 0; i < this.lanes.length; i++) if (isActive(this.lanes[i].session.status())) return true;
     return false;
   }
 
@@ -214,158 +163,46 @@ export class Controller {
     return this.loading;
   }
 
+  /** Checks the configuration (configuration.ts), then applies the plan; each message is told after. */
   private apply(description: ChainDescription, chainId: string, config: LoadConfig): void {
-    const messages: string[] = [];
-    const chainChanged = description !== this.description;
-    const sk = new Skeleton(description);
-    this.reference = sk;
-    this.analyticOk = analyticSupport(sk).ok;
+    const { plan, messages } = checkConfig(this, description, chainId, config);
+    this.reference = plan.reference;
+    this.analyticOk = plan.analyticOk;
     this.description = description;
     this.chainId = chainId;
-    this.goalCount = Math.max(1, sk.effectorCount);
+    this.goalCount = plan.goalCount;
     this.pause();
+    this.solver = plan.solver;
+    this.race = plan.race;
+    if (plan.mode) this.mode = plan.mode;
+    if (plan.iterationsPerFrame !== undefined) this.iterationsPerFrame = plan.iterationsPerFrame;
+    this.options = plan.options;
+    this.homeQ = plan.homeQ;
+    this.targets = plan.targets;
+    this.rpy = plan.rpy;
+    this.rotations = plan.rotations;
+    this.locked = plan.locked;
+    this.obstaclesOn = plan.obstaclesOn;
+    this.obstacles = plan.obstacles;
+    this.planar = plan.planar;
 
-    // solver(s)
-    let solver = config.solver ?? (chainChanged && !this.main ? 'ccd' : this.solver);
-    if (!SOLVER_NAMES.includes(solver)) { messages.push(`There is no solver "${String(solver).slice(0, 30)}".`); solver = 'ccd'; }
-    let race: RaceEntry[] | null = config.race === undefined ? this.race : config.race;
-    if (race) {
-      const checked = checkRace(race, this.analyticOk);
-      messages.push(...checked.messages);
-      race = checked.entries;
-      if (!race) messages.push('A race needs two to four solvers.');
-    }
-    if (solver === 'analytic' && !this.analyticOk) {
-      const r = analyticSupport(sk);
-      messages.push(`${r.ok ? '' : capitalise(r.reason)} Using CCD instead.`);
-      solver = 'ccd';
-    }
-    this.solver = race ? parseRaceEntry(race[0]).solver : solver;
-    this.race = race;
-    if (config.mode) this.mode = config.mode;
-
-    // options: the variant stays (across chains, and when a script sets other options) unless one is given
-    let explicit: Partial<SolverOptions>;
-    if (config.options) {
-      const { options, messages: m } = checkOptions({ ...config.options });
-      messages.push(...m);
-      const { iterationsPerFrame, ...rest } = options;
-      if (iterationsPerFrame !== undefined) this.iterationsPerFrame = iterationsPerFrame;
-      explicit = rest.variant === undefined && this.options.variant ? { variant: this.options.variant, ...rest } : rest;
-    } else explicit = chainChanged ? (this.options.variant ? { variant: this.options.variant } : {}) : this.options;
-    if (config.variant !== undefined) {
-      // a variant given: its preset of the layers, then the options given with it
-      const ok = (VARIANTS as readonly unknown[]).includes(config.variant);
-      if (!ok) messages.push(`The variant must be 'lecture' or 'enhanced'; got ${describeValue(config.variant)}. Using the lecture variant.`);
-      explicit = { ...(config.options ? explicit : withoutLayers(explicit)), variant: ok ? config.variant : 'lecture' };
-    }
-    this.options = tidyOptions(explicit);
-
-    // poses
-    const defaults = defaultPoses(sk);
-    this.homeQ = defaults.home;
-    if (config.q) {
-      if (config.q.length !== sk.dof) messages.push(`The pose has ${config.q.length} value${config.q.length === 1 ? '' : 's'}; chain "${sk.name}" has ${sk.dof} joint variables. Using its default pose.`);
-      else if (!config.q.every((x) => Number.isFinite(x) && Math.abs(x) <= 1000)) messages.push('The pose has a value that is not a finite number within ±1000; using the default pose.');
-      else this.homeQ = Float64Array.from(config.q);
-    } else if (!chainChanged && this.main && !config.chain && !config.chainData) {
-      this.homeQ = Float64Array.from(this.main.q0);
-    }
-
-    // targets: one per effector
-    const G = this.goalCount;
-    const targets = new Float64Array(3 * G);
-    targets.set(defaults.targets.subarray(0, 3 * G));
-    if (!chainChanged && this.targets.length === 3 * G) targets.set(this.targets);
-    const given = config.targets ?? (config.target ? [config.target] : null);
-    if (given) {
-      const bound = Math.max(50 * this.reach(sk), 10);
-      given.slice(0, G).forEach((t, k) => {
-        const ok = Array.isArray(t) && t.length === 3 && t.every((x) => typeof x === 'number' && Number.isFinite(x) && Math.abs(x) <= bound);
-        if (ok) targets.set(t, 3 * k);
-        else messages.push(`Target ${G > 1 ? `${k + 1} ` : ''}must be three finite numbers within ±${formatNum(bound)} m; got ${describeVec(t)}. Using the default target.`);
-      });
-      if (given.length > G) messages.push(`Chain "${sk.name}" has ${G} effector${G === 1 ? '' : 's'}; the extra targets were ignored.`);
-    }
-    this.targets = targets;
-
-    // pose goals (orientation)
-    const rpyIn = config.rpy === undefined ? (chainChanged ? null : this.rotations ? rpyList(this.rpy) : null) : config.rpy;
-    if (rpyIn) {
-      const rpy = new Float64Array(3 * G);
-      rpy.set(defaults.rpy.subarray(0, 3 * G));
-      rpyIn.slice(0, G).forEach((r, k) => {
-        if (Array.isArray(r) && r.length === 3 && r.every((x) => Number.isFinite(x) && Math.abs(x) <= 100)) rpy.set(r, 3 * k);
-        else messages.push('A target rotation must be three finite angles (radians); using the default.');
-      });
-      this.rpy = rpy;
-      this.rotations = new Float64Array(9 * G);
-      for (let k = 0; k < G; k++) rotationFromRpy(this.rpy, 3 * k, this.rotations, 9 * k);
-    } else {
-      this.rpy = Float64Array.from(defaults.rpy.subarray(0, 3 * G));
-      this.rotations = null;
-    }
-
-    // locks
-    this.locked = new Uint8Array(sk.dof);
-    const locked = config.locked ?? (chainChanged ? [] : null);
-    if (locked) {
-      for (const v of locked) {
-        if (Number.isInteger(v) && v >= 0 && v < sk.dof) this.locked[v] = 1;
-        else { messages.push(`Joint variable ${v} does not exist in chain "${sk.name}" (it has ${sk.dof}); it was not locked.`); break; }
-      }
-    } else if (this.main && this.main.problem.locked.length === sk.dof) this.locked.set(this.main.problem.locked);
-
-    if (config.obstacles !== undefined) this.obstaclesOn = config.obstacles;
-    const list = config.obstacleList;
-    const kept = !chainChanged && this.obstaclesOn && this.obstacles.length > 0 && config.obstacles === undefined ? this.obstacles : null;
-    this.obstacles = kept ?? (this.obstaclesOn ? defaultObstacles(sk, this.homeQ, this.targets) : []);
-    if (list) {
-      const bound = Math.max(50 * this.reach(sk), 10);
-      const ok = Array.isArray(list) && list.length <= 16 && list.every((o) => o && Array.isArray(o.center) && o.center.length === 3
-        && o.center.every((x) => Number.isFinite(x) && Math.abs(x) <= bound) && Number.isFinite(o.radius) && o.radius > 0 && o.radius <= bound);
-      if (ok) { this.obstaclesOn = list.length > 0; this.obstacles = list.map((o) => ({ center: [o.center[0], o.center[1], o.center[2]], radius: o.radius })); }
-      else messages.push(`Obstacles must be at most 16 spheres, each a centre of three finite numbers within ±${formatNum(bound)} m and a positive radius; the default obstacle is used.`);
-    }
-    this.planar = isPlanar(sk);
-
-    if (chainChanged && this.autoGizmo) this.gizmo = this.planar ? 'off' : 'translate';
+    if (plan.chainChanged && this.autoGizmo) this.gizmo = this.planar ? 'off' : 'translate';
     if (this.gizmo === 'rotate' && !this.rotations) this.gizmo = 'translate';
     if (this.viewport) this.viewport.gizmoMode = this.gizmo;
     this.buildLanes();
-
-    // camera
     if (this.viewport) {
-      if (chainChanged || config.camera === null) this.frameCamera();
+      if (plan.chainChanged || config.camera === null) this.frameCamera();
       if (config.camera) this.viewport.setCamera(config.camera);
     }
-
-    // replay a link's iterations (bounded in time; the page stays responsive)
     if (this.mode === 'step' && (config.iteration || config.sub)) {
-      const t0 = performance.now();
-      const want = Math.min(config.iteration ?? 0, MAX_RECORDED);
-      let done = 0;
-      for (; done < want; done++) {
-        if (performance.now() - t0 > 3000) { messages.push(`Replaying the link took too long; showing iteration ${done} of ${want}.`); break; }
-        let ok = true;
-        for (const l of this.lanes) ok = l.session.step().ok && ok;
-        if (!ok) break;
-      }
-      if (done === want && config.sub && this.isCcd && !this.race) {
-        const total = this.main!.sweepLength();
-        for (let k = 0; k < Math.min(config.sub, Math.max(0, total - 1)); k++) this.main!.subStep();
-      }
+      const m = replayLink(this.lanes, config.iteration ?? 0, config.sub ?? 0, this.isCcd && !this.race);
+      if (m) messages.push(m);
     }
     for (const m of messages) this.message(m);
     this.changed();
   }
 
-  reach(sk: Skeleton | null = this.reference): number {
-    if (!sk) return 1;
-    let r = 0;
-    for (let k = 0; k < sk.effectorCount; k++) r = Math.max(r, sk.reachUpperBound(k));
-    return Number.isFinite(r) && r > 1e-6 ? r : 1;
-  }
+  reach(sk: Skeleton | null = this.reference): number { return reachOf(sk); }
 
   private buildLanes(): void {
     const description = this.description!;
@@ -458,7 +295,7 @@ export class Controller {
       if (this.lanes.every((l) => !isActive(l.session.status()))) { this.changed(); return; }
     }
     this.playing = true;
-    this.acc = 1; // the first iteration right away
+    this.loop.startPlay();
     this.changed(false);
   }
 
@@ -623,7 +460,7 @@ export class Controller {
   /** Moves target k (world, metres). Invalid coordinates get a message and the target stays. */
   setTarget(k: number, p: ArrayLike<number>): boolean {
     if (!(k >= 0 && k < this.goalCount)) { this.message(`There is no target ${k + 1}; this chain has ${this.goalCount}.`); return false; }
-    const bound = Math.max(50 * this.reach(), 10);
+    const bound = coordinateBound(this.reference);
     if (!p || p.length !== 3 || ![0, 1, 2].every((i) => typeof p[i] === 'number' && Number.isFinite(p[i]) && Math.abs(p[i]) <= bound)) {
       this.message(`A target must be three finite numbers within ±${formatNum(bound)} m; got ${describeVec(p)}. The target was not moved.`);
       this.changed(false);
@@ -753,7 +590,7 @@ export class Controller {
   setObstacle(k: number, center: ArrayLike<number>, radius = this.obstacles[k]?.radius ?? 0): boolean {
     const o = this.obstacles[k];
     if (!o) { this.message(`There is no obstacle ${k + 1}; turn the obstacle on first.`); return false; }
-    const bound = Math.max(50 * this.reach(), 10);
+    const bound = coordinateBound(this.reference);
     if (!center || center.length !== 3 || ![0, 1, 2].every((i) => Number.isFinite(center[i]) && Math.abs(center[i]) <= bound)) {
       this.message(`An obstacle's centre must be three finite numbers within ±${formatNum(bound)} m; got ${describeVec(center)}. It was not moved.`);
       return false;
@@ -926,113 +763,19 @@ export class Controller {
     };
   }
 
-  // ───────────────────────────── frame loop ─────────────────────────────
-
-  private readonly tick = (now: number): void => {
-    if (this.destroyed) return;
-    this.raf = requestAnimationFrame(this.tick);
-    const dt = Math.min(0.25, Math.max(0, (now - this.lastTime) / 1000));
-    this.lastTime = now;
-    if (!this.visible || this.lanes.length === 0) return;
-    this.frameNow = now;
-    this.frameDt = dt;
-    this.frame(true, true);
-  };
-
-  /** the frame being run: its time (ms, the rAF clock) and the time since the last one (s); fields, not arguments, so that the call boxes no number */
-  private frameNow = 0;
-  private frameDt = 0;
+  // ───────────────────────────── frame loop (frameLoop.ts) ─────────────────────────────
 
   /**
    * Runs `n` frames of the loop at once, `dtMs` apart, without telling the panels (for tests that
    * measure what one frame allocates, and for scripts). Returns how many frames were drawn.
    */
-  advanceFrames(n: number, draw = true, dtMs = 1000 / 60): number {
-    const before = this.renderCount + this.syncCount;
-    this.frameNow = this.lastTime;
-    this.frameDt = dtMs / 1000;
-    for (let i = 0; i < n && this.lanes.length > 0; i++) { this.frameNow += dtMs; this.frame(false, draw); }
-    // the readouts show the state the frames left, as state() does
-    for (const fn of this.frameListeners) fn();
-    return this.renderCount + this.syncCount - before;
-  }
-
-  /** One frame: a bounded amount of solving (live IK, Play), then a redraw if anything changed. */
-  private frame(notify: boolean, draw: boolean): void {
-    const now = this.frameNow, dt = this.frameDt;
-    const t0 = performance.now();
-    let work = false;
-    if (this.mode === 'ik') {
-      // the frame's budget, less what updating the scene will take, shared by the lanes
-      const budget = Math.max(1, FRAME_BUDGET_MS - this.syncMs) / this.lanes.length;
-      for (let i = 0; i < this.lanes.length; i++) {
-        if (this.lanes[i].session.live(this.iterationsPerFrame, budget) > 0) { work = true; this.dirty = true; this.pending = true; }
-      }
-    } else if (this.mode === 'step' && this.playing) {
-      work = true;
-      this.acc += dt * this.speed;
-      let steps = Math.floor(this.acc);
-      this.acc -= steps;
-      while (steps-- > 0) {
-        if (!this.anyActive()) { this.playing = false; break; }
-        let stop = false;
-        for (let i = 0; i < this.lanes.length; i++) {
-          const s = this.lanes[i].session;
-          if (!isActive(s.status())) continue;
-          const r = s.step();
-          if (!r.ok) { stop = true; if (r.message) this.message(r.message); }
-        }
-        this.dirty = true;
-        this.pending = true;
-        if (stop) { this.playing = false; break; }
-        if (performance.now() - t0 > 12) break;
-      }
-      if (!this.anyActive()) this.playing = false;
-    }
-    const changed = this.dirty;
-    if (this.dirty) {
-      // the scene update's time, for live IK's budget: sampled every 16th update (each clock reading
-      // allocates a number, and a frame should allocate next to nothing)
-      if ((this.syncSamples++ & 15) === 0) {
-        const ts = performance.now();
-        this.sync();
-        // the low envelope of the samples: down fast, up slowly (a sample the machine preempted is long
-        // and would shrink the solving budget for nothing)
-        const ms = performance.now() - ts;
-        this.syncMs = this.syncMs === 0 ? ms : ms < this.syncMs ? 0.5 * (this.syncMs + ms) : 0.95 * this.syncMs + 0.05 * ms;
-      } else this.sync();
-      this.dirty = false; this.renderDirty = true; if (!draw) this.syncCount++;
-    }
-    if (draw && this.renderDirty && this.viewport) { this.viewport.render(); this.renderDirty = false; this.renderCount++; work = true; }
-    if (work) {
-      const ms = performance.now() - t0;
-      this.frameMs = this.frameMs === 0 ? ms : this.frameMs * 0.9 + ms * 0.1;
-    }
-    if (notify && this.pending && (!this.running || now - this.lastNotify > 110)) {
-      this.pending = false;
-      this.lastNotify = now;
-      for (const fn of this.listeners) fn();
-    } else if (notify && changed) for (const fn of this.frameListeners) fn();
-  }
+  advanceFrames(n: number, draw = true, dtMs = 1000 / 60): number { return this.loop.advanceFrames(n, draw, dtMs); }
 
   /** Brings the panels and readouts up to date now, without drawing (after a script's call). */
-  syncPanels(): void {
-    if (this.dirty) { this.sync(); this.dirty = false; this.renderDirty = true; }
-    if (this.pending) { this.pending = false; for (const fn of this.listeners) fn(); }
-    for (const fn of this.frameListeners) fn();
-  }
+  syncPanels(): void { this.loop.syncPanels(); }
 
   /** Draws right away (for tests and screenshots that need the newest frame). */
-  flush(): void {
-    if (this.dirty) { this.sync(); this.dirty = false; }
-    if (this.viewport) { this.viewport.render(); this.renderCount++; }
-    this.renderDirty = false;
-    if (this.pending) { this.pending = false; for (const fn of this.listeners) fn(); }
-    for (const fn of this.frameListeners) fn();
-  }
-
-  /** The scene sync (sceneSync.ts): the sessions' state into the lanes' LaneInput, then the scene. Allocates nothing. */
-  private sync(): void { syncScene(this); }
+  flush(): void { this.loop.flush(); }
 
   /** J (3 × dof, position rows) of the selected goal's effector at the pose shown, with its σ and U (3×3). */
   poseJacobian(): { J: Float64Array; n: number; sigma: Float64Array; U: Float64Array; effector: number } | null {
@@ -1045,9 +788,8 @@ export class Controller {
 
   destroy(): void {
     this.destroyed = true;
-    cancelAnimationFrame(this.raf);
+    this.loop.stop();
     this.viewport?.dispose();
-    this.listeners.clear();
     this.messageListeners.clear();
   }
 }
@@ -1055,7 +797,6 @@ export class Controller {
 // ───────────────────────────── helpers ─────────────────────────────
 
 
-export function isActive(s: RunStatus): boolean { return s === 'ready' || s === 'iterating'; }
 
 function livePositionError(s: IkSession): number {
   let e = 0;
@@ -1067,42 +808,7 @@ function livePositionError(s: IkSession): number {
   return e;
 }
 
-function capitalise(s: string): string { return s ? s[0].toUpperCase() + s.slice(1) + (/[.!?]$/.test(s) ? '' : '.') : s; }
-
-/** The options without the layers (the Variant box and a variant given to load() put the preset's back). */
-function withoutLayers(options: Partial<SolverOptions>): Partial<SolverOptions> {
-  const out = { ...options } as Record<string, unknown>;
-  for (const k of LAYER_KEYS) delete out[k];
-  return out as Partial<SolverOptions>;
-}
-
-/** Layers set to their preset's value are not kept as explicit options (so links stay short and the Variant box reads the preset's name). */
-function tidyOptions(options: Partial<SolverOptions>): Partial<SolverOptions> {
-  const preset = presetOptions(options.variant === 'enhanced' ? 'enhanced' : 'lecture') as unknown as Record<string, unknown>;
-  const out = { ...options } as Record<string, unknown>;
-  for (const k of LAYER_KEYS) if (k in out && out[k] === preset[k]) delete out[k];
-  return out as Partial<SolverOptions>;
-}
-
-function describeValue(v: unknown): string {
-  if (typeof v === 'string') return JSON.stringify(v.slice(0, 40));
-  if (typeof v === 'number' || typeof v === 'boolean' || v === null || v === undefined) return String(v);
-  return Array.isArray(v) ? 'a list' : typeof v;
-}
-
-function formatNum(x: number): string { return Number(x.toPrecision(3)).toString(); }
-
-function describeVec(v: unknown): string {
-  if (!v || typeof v !== 'object' || !('length' in (v as object))) return String(v);
-  const a = Array.from(v as ArrayLike<unknown>).slice(0, 4);
-  return `[${a.map((x) => (typeof x === 'number' ? String(x) : JSON.stringify(x) ?? String(x))).join(', ')}]`;
-}
-
-function rpyList(rpy: Float64Array): Vec3[] {
-  const out: Vec3[] = [];
-  for (let k = 0; k < rpy.length / 3; k++) out.push([rpy[3 * k], rpy[3 * k + 1], rpy[3 * k + 2]]);
-  return out;
-}
-
 export { isPreset };
+export type { LoadConfig } from './configuration';
 export { JACOBIAN_SOLVERS } from './sceneSync';
+export { FRAME_BUDGET_MS, isActive } from './frameLoop';
