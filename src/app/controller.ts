@@ -12,8 +12,6 @@
  */
 import { Skeleton } from '../core/chain/skeleton';
 import type { ChainDescription } from '../core/chain/types';
-import { defaultObstacles } from '../core/chain/defaults';
-import { rotationFromRpy, rpyFromRotation } from '../core/math/transform';
 import { analyticSupport } from '../core/ik/analytic';
 import { maxOrientationError } from '../core/ik/goals';
 import { SOLVER_NAMES, type Obstacle, type SolverName, type SolverOptions, type StepTrace, type Variant } from '../core/ik/types';
@@ -26,12 +24,13 @@ import type { Mode, PageVariant, PlaygroundState, RaceEntry, RunStatus, Vec3 } f
 import { checkOptions, ITERATIONS_PER_FRAME_DEFAULT } from '../ui/params';
 import type { Message, MessageKind, ShowOptions } from '../ui/model';
 import { FrameLoop, isActive } from './frameLoop';
+import * as goals from './goals';
 import {
-  capitalise, checkConfig, coordinateBound, describeValue, describeVec, formatNum, reachOf, replayLink, rpyList, tidyOptions, withoutLayers,
+  capitalise, checkConfig, describeValue, reachOf, replayLink, rpyList, tidyOptions, withoutLayers,
   type LoadConfig,
 } from './configuration';
 import { createLane, displayScales, frameCamera, rebuildScenes, syncScene, updateEllipsoid, type Lane } from './sceneSync';
-import { Viewport, type DragPhase, type GizmoMode } from '../view/viewport';
+import { Viewport, type GizmoMode } from '../view/viewport';
 import type { Surface } from '../view/surface';
 import { PALETTES, type ThemeName } from '../view/palette';
 
@@ -85,10 +84,10 @@ export class Controller {
       ? new Viewport(surface, PALETTES[this.theme], {
         invalidate: () => { this.loop.renderDirty = true; },
         onCamera: () => this.changed(false),
-        onDrag: (goal, x, y, z, phase) => this.dragTarget(goal, x, y, z, phase),
-        onRotate: (goal, R, phase) => this.rotateTarget(goal, R, phase),
-        onObstacle: (k, x, y, z, phase) => this.dragObstacle(k, x, y, z, phase),
-        onNudge: (goal, dx, dy, dz) => this.nudgeTarget(goal, dx, dy, dz),
+        onDrag: (goal, x, y, z, phase) => goals.dragTarget(this, goal, x, y, z, phase),
+        onRotate: (goal, R, phase) => goals.rotateTarget(this, goal, R, phase),
+        onObstacle: (k, x, y, z, phase) => goals.dragObstacle(this, k, x, y, z, phase),
+        onNudge: (goal, dx, dy, dz) => goals.nudgeTarget(this, goal, dx, dy, dz),
         onSelect: () => this.changed(true),
       })
       : null;
@@ -211,7 +210,7 @@ export class Controller {
     this.lanes = entries.map(({ solver: name, variant }) => createLane(
       new IkSession(description, name, this.laneOptions(name, variant), this.targets, this.rotations, this.obstacles, this.locked, q0),
       variant, this.targets, this.rotations, this.mode, this.show.axes));
-    this.lanes.forEach((_, i) => this.reportSolverError(i));
+    this.lanes.forEach((_, i) => goals.reportSolverProblem(this, i));
     const scales = displayScales(this.lanes[0], this.reach(this.lanes[0].session.skeleton), this.viewport?.selected ?? 0);
     this.columnScale = scales.column;
     this.ellipsoidScale = scales.ellipsoid;
@@ -338,7 +337,7 @@ export class Controller {
     this.pause();
     this.solver = name;
     if (this.race) { this.race = null; this.homeQ = Float64Array.from(this.main!.skeleton.q); this.buildLanes(); }
-    else if (this.main) { this.main.setSolver(name, this.laneOptions(name, null)); this.reportSolverError(0); }
+    else if (this.main) { this.main.setSolver(name, this.laneOptions(name, null)); goals.reportSolverProblem(this, 0); }
     this.changed();
   }
 
@@ -394,7 +393,7 @@ export class Controller {
   /** Every lane's session takes the options again (a new run from the pose shown). */
   private refreshOptions(): void {
     this.pause();
-    this.lanes.forEach((l, i) => { l.session.setOptions(this.laneOptions(l.session.solverName, l.variant)); this.reportSolverError(i); });
+    this.lanes.forEach((l, i) => { l.session.setOptions(this.laneOptions(l.session.solverName, l.variant)); goals.reportSolverProblem(this, i); });
     this.changed();
   }
 
@@ -452,159 +451,22 @@ export class Controller {
     return `${this.race ? this.laneLabel(i) : SOLVER_INFO[s.solverName].label}: ${capitalise(error)}${fix}`;
   }
 
-  private reportSolverError(i: number): void {
-    const m = this.solverProblem(i);
-    if (m) this.message(m);
-  }
+  // ───────────────────────────── goals (goals.ts) ─────────────────────────────
 
   /** Moves target k (world, metres). Invalid coordinates get a message and the target stays. */
-  setTarget(k: number, p: ArrayLike<number>): boolean {
-    if (!(k >= 0 && k < this.goalCount)) { this.message(`There is no target ${k + 1}; this chain has ${this.goalCount}.`); return false; }
-    const bound = coordinateBound(this.reference);
-    if (!p || p.length !== 3 || ![0, 1, 2].every((i) => typeof p[i] === 'number' && Number.isFinite(p[i]) && Math.abs(p[i]) <= bound)) {
-      this.message(`A target must be three finite numbers within ±${formatNum(bound)} m; got ${describeVec(p)}. The target was not moved.`);
-      this.changed(false);
-      return false;
-    }
-    this.targets[3 * k] = p[0]; this.targets[3 * k + 1] = p[1]; this.targets[3 * k + 2] = p[2];
-    this.targetsMoved();
-    return true;
-  }
-
+  setTarget(k: number, p: ArrayLike<number>): boolean { return goals.setTarget(this, k, p); }
   /** Sets target k's orientation (roll, pitch, yaw, radians) and turns pose goals on. */
-  setTargetRotation(k: number, rpy: ArrayLike<number>): boolean {
-    if (![0, 1, 2].every((i) => Number.isFinite(rpy[i]) && Math.abs(rpy[i]) <= 100)) { this.message('A rotation must be three finite angles.'); return false; }
-    if (!this.rotations) { this.setPoseGoals(true); }
-    this.rpy[3 * k] = rpy[0]; this.rpy[3 * k + 1] = rpy[1]; this.rpy[3 * k + 2] = rpy[2];
-    rotationFromRpy(this.rpy, 3 * k, this.rotations!, 9 * k);
-    this.targetsMoved();
-    return true;
-  }
-
+  setTargetRotation(k: number, rpy: ArrayLike<number>): boolean { return goals.setTargetRotation(this, k, rpy); }
   /** Position-only goals, or pose goals (position and orientation). */
-  setPoseGoals(on: boolean): void {
-    if (on === (this.rotations !== null)) return;
-    this.pause();
-    if (on) {
-      if (this.solver === 'analytic') { this.message('The analytic two-link solver solves positions only.', 'info'); return; }
-      this.rotations = new Float64Array(9 * this.goalCount);
-      for (let k = 0; k < this.goalCount; k++) rotationFromRpy(this.rpy, 3 * k, this.rotations, 9 * k);
-    } else {
-      this.rotations = null;
-      if (this.gizmo === 'rotate') { this.gizmo = 'translate'; if (this.viewport) this.viewport.gizmoMode = 'translate'; }
-    }
-    this.lanes.forEach((l, i) => { l.session.setGoals(this.targets, this.rotations); l.input.rotations = this.rotations; this.reportSolverError(i); });
-    this.changed();
-  }
-
-  private targetsMoved(): void {
-    if (this.mode === 'step') this.pause();
-    const live = this.mode === 'ik';
-    for (let i = 0; i < this.lanes.length; i++) this.lanes[i].session.targetsChanged(live);
-    this.changed();
-  }
-
-  private rotateTarget(goal: number, R: Float64Array, phase: DragPhase): void {
-    if (!this.rotations || !(goal >= 0 && goal < this.goalCount)) return;
-    if (phase === 'start') { this.pause(); return; }
-    // roll, pitch, yaw of R (row-major), rounded to 1e-4 rad for short links
-    const r = (v: number) => Math.round(v * 1e4) / 1e4;
-    const [roll, pitch, yaw] = rpyFromRotation(R, 0, 3, 1, new Float64Array(3), 0);
-    if (![roll, pitch, yaw].every(Number.isFinite)) return;
-    this.rpy[3 * goal] = r(roll); this.rpy[3 * goal + 1] = r(pitch); this.rpy[3 * goal + 2] = r(yaw);
-    rotationFromRpy(this.rpy, 3 * goal, this.rotations, 9 * goal);
-    this.targetsMoved();
-  }
-
-  private dragObstacle(k: number, x: number, y: number, z: number, phase: DragPhase): void {
-    const o = this.obstacles[k];
-    if (!o || ![x, y, z].every(Number.isFinite)) return;
-    if (phase === 'start') this.pause();
-    const r = (v: number) => Math.round(v * 1e4) / 1e4;
-    this.setObstacle(k, [r(x), r(y), r(z)], o.radius);
-  }
-
-  private dragTarget(goal: number, x: number, y: number, z: number, phase: DragPhase): void {
-    const r = (v: number) => Math.round(v * 1e4) / 1e4; // 0.1 mm: short, exact links
-    if (![x, y, z].every(Number.isFinite)) return;
-    this.targets[3 * goal] = r(x); this.targets[3 * goal + 1] = r(y); this.targets[3 * goal + 2] = r(z);
-    if (phase === 'start') this.pause();
-    this.targetsMoved();
-  }
-
-  private nudgeTarget(goal: number, dx: number, dy: number, dz: number): void {
-    const r = (v: number) => Math.round(v * 1e4) / 1e4;
-    const t = this.targets;
-    this.setTarget(goal, [r(t[3 * goal] + dx), r(t[3 * goal + 1] + dy), r(t[3 * goal + 2] + dz)]);
-  }
-
+  setPoseGoals(on: boolean): void { goals.setPoseGoals(this, on); }
   /** FK: sets joint variable v of the main lane (clamped to its limits). */
-  setJoint(v: number, value: number): void {
-    const s = this.main;
-    if (!s || !(v >= 0 && v < s.skeleton.dof) || !Number.isFinite(value)) return;
-    const q = Float64Array.from(s.skeleton.q);
-    q[v] = value;
-    for (const l of this.lanes) { l.session.setPose(q); l.session.restart(); }
-    if (this.mode === 'fk') this.homeQ = Float64Array.from(s.skeleton.q);
-    this.changed();
-  }
-
+  setJoint(v: number, value: number): void { goals.setJoint(this, v, value); }
   /** Sets the whole pose (clamped), starting a new run from it. */
-  setPose(q: ArrayLike<number>): boolean {
-    const s = this.main;
-    if (!s) return false;
-    if (q.length !== s.skeleton.dof || !Array.from(q).every((x) => Number.isFinite(x) && Math.abs(x) <= 1000)) {
-      this.message(`A pose must be ${s.skeleton.dof} finite numbers (one per joint variable).`);
-      return false;
-    }
-    for (const l of this.lanes) { l.session.setPose(q); l.session.restart(); }
-    this.changed();
-    return true;
-  }
-
-  setLocked(v: number, on: boolean): void {
-    if (!(v >= 0 && v < this.locked.length)) return;
-    this.locked[v] = on ? 1 : 0;
-    this.pause();
-    for (const l of this.lanes) l.session.setLocked(this.locked);
-    this.changed();
-  }
-
-  setObstacles(on: boolean): void {
-    this.obstaclesOn = on;
-    const sk = this.main?.skeleton;
-    this.obstacles = on && sk ? defaultObstacles(sk, this.homeQ, this.targets) : [];
-    this.pause();
-    // the obstacle-avoidance layer follows the obstacles (laneOptions)
-    for (const l of this.lanes) l.session.setObstacles(this.obstacles, this.laneOptions(l.session.solverName, l.variant));
-    this.viewport?.lanes.forEach((s) => s.setObstacles(this.obstacles));
-    if (this.viewport) this.viewport.obstacles = this.obstacles;
-    this.changed();
-  }
-
-  /**
-   * Moves and/or resizes obstacle k (centre in metres, world frame; radius > 0). The solvers see it
-   * at once (the problem holds the same objects); a step-through run starts again from the pose shown.
-   * Invalid numbers get a message and the obstacle stays.
-   */
-  setObstacle(k: number, center: ArrayLike<number>, radius = this.obstacles[k]?.radius ?? 0): boolean {
-    const o = this.obstacles[k];
-    if (!o) { this.message(`There is no obstacle ${k + 1}; turn the obstacle on first.`); return false; }
-    const bound = coordinateBound(this.reference);
-    if (!center || center.length !== 3 || ![0, 1, 2].every((i) => Number.isFinite(center[i]) && Math.abs(center[i]) <= bound)) {
-      this.message(`An obstacle's centre must be three finite numbers within ±${formatNum(bound)} m; got ${describeVec(center)}. It was not moved.`);
-      return false;
-    }
-    if (!(Number.isFinite(radius) && radius > 0 && radius <= bound)) {
-      this.message(`An obstacle's radius must be a positive number of metres up to ${formatNum(bound)}; got ${String(radius).slice(0, 20)}. It was not changed.`);
-      return false;
-    }
-    o.center[0] = center[0]; o.center[1] = center[1]; o.center[2] = center[2];
-    o.radius = radius;
-    this.viewport?.lanes.forEach((s) => s.moveObstacles(this.obstacles));
-    this.targetsMoved();
-    return true;
-  }
+  setPose(q: ArrayLike<number>): boolean { return goals.setPose(this, q); }
+  setLocked(v: number, on: boolean): void { goals.setLocked(this, v, on); }
+  setObstacles(on: boolean): void { goals.setObstacles(this, on); }
+  /** Moves and/or resizes obstacle k (centre in metres, world frame; radius > 0); invalid numbers get a message and the obstacle stays. */
+  setObstacle(k: number, center: ArrayLike<number>, radius = this.obstacles[k]?.radius ?? 0): boolean { return goals.setObstacle(this, k, center, radius); }
 
   /** The scene's gizmo on the selected target: off, move (arrows, planes) or turn (rings; pose goals). */
   gizmo: GizmoMode = 'off';
