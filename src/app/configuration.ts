@@ -270,6 +270,11 @@ export function withoutLayers(options: Partial<SolverOptions>): Partial<SolverOp
   return out as Partial<SolverOptions>;
 }
 
+/** The options of a lane's entry: the page's, or (an entry naming a variant) that variant's preset with the page's other options. */
+export function entryOptions(options: Partial<SolverOptions>, variant: Variant | null): Partial<SolverOptions> {
+  return variant ? { ...withoutLayers(options), variant } : options;
+}
+
 /** Layers set to their preset's value are not kept as explicit options (so links stay short and the Variant box reads the preset's name). */
 export function tidyOptions(options: Partial<SolverOptions>): Partial<SolverOptions> {
   const preset = presetOptions(options.variant === 'enhanced' ? 'enhanced' : 'lecture') as unknown as Record<string, unknown>;

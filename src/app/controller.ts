@@ -1,32 +1,32 @@
 /**
- * Wires one playground (or one embedded widget): the chain, the solver session(s), the mode, the
- * targets, the frame loop, and the scene. Panels (src/ui) read it and call its actions; they are
- * told about changes at most ~10 times a second while something runs, at once otherwise.
- *
- * The frame loop (fixed budget): in live IK the lanes share FRAME_BUDGET_MS of work a frame, less what
- * updating the scene takes, each lane at most `iterationsPerFrame` iterations of its run (the
- * recovery layer's searches only count against the time); live IK has no iteration cap and goes on
- * while a target is not reached. In step-through, Play advances `speed` iterations per second through
- * the same `step()` that the Step button calls. The scene is redrawn only when something changed; the
- * readouts (onFrame) follow every frame, the other panels (onChange) at most ~10 times a second.
- */
-import { Skeleton } from '../core/chain/skeleton';
+ * Wires one playground (or one embedded widget): it holds the state (the chain, the solver
+ * session(s) as lanes, the mode, the targets, the options) and is the facade the panels (src/ui),
+ * window.playground and the widget call. Its rooms, each with one job:
+ * - configuration.ts: a LoadConfig checked into a plan and messages (checkConfig), applied here;
+ * - frameLoop.ts: the frame loop (live IK's budget, Play) and the panels' notifications;
+ * - sceneSync.ts: the lanes' scene input, synced each frame that changed something;
+ * - goals.ts, solverOptions.ts: the actions on the targets, pose, locks, obstacles, and on the options;
+ * - readState.ts: the readings, state() and what a link carries.
+ * The actions that rebuild the lanes (load, setMode, setSolver, setRace) and run the solvers (Step,
+ * Play) are here.
+ */import { Skeleton } from '../core/chain/skeleton';
 import type { ChainDescription } from '../core/chain/types';
 import { analyticSupport } from '../core/ik/analytic';
-import { maxOrientationError } from '../core/ik/goals';
 import { SOLVER_NAMES, type Obstacle, type SolverName, type SolverOptions, type StepTrace, type Variant } from '../core/ik/types';
-import { LAYERS, LAYER_KEYS, SOLVER_INFO, VARIANTS, hasLayer, lectureStep, presetOptions, variantOf, type LayerKey } from '../core/ik/registry';
+import { hasLayer, variantOf, type LayerKey } from '../core/ik/registry';
 import { withDefaults } from '../core/ik/solve';
 import { IkSession } from './session';
 import { checkRace, parseRaceEntry } from './race';
 import { isPreset, loadPreset, checkSize, errorMessage } from './chains';
-import type { Mode, PageVariant, PlaygroundState, RaceEntry, RunStatus, Vec3 } from './types';
-import { checkOptions, ITERATIONS_PER_FRAME_DEFAULT } from '../ui/params';
+import type { Mode, PageVariant, PlaygroundState, RaceEntry, RunStatus } from './types';
+import { ITERATIONS_PER_FRAME_DEFAULT } from '../ui/params';
 import type { Message, MessageKind, ShowOptions } from '../ui/model';
 import { FrameLoop, isActive } from './frameLoop';
 import * as goals from './goals';
+import * as solverOptions from './solverOptions';
+import * as reading from './readState';
 import {
-  capitalise, checkConfig, describeValue, reachOf, replayLink, rpyList, tidyOptions, withoutLayers,
+  capitalise, checkConfig, entryOptions, reachOf, replayLink,
   type LoadConfig,
 } from './configuration';
 import { createLane, displayScales, frameCamera, rebuildScenes, syncScene, updateEllipsoid, type Lane } from './sceneSync';
@@ -210,7 +210,7 @@ export class Controller {
     this.lanes = entries.map(({ solver: name, variant }) => createLane(
       new IkSession(description, name, this.laneOptions(name, variant), this.targets, this.rotations, this.obstacles, this.locked, q0),
       variant, this.targets, this.rotations, this.mode, this.show.axes));
-    this.lanes.forEach((_, i) => goals.reportSolverProblem(this, i));
+    this.lanes.forEach((_, i) => solverOptions.reportSolverProblem(this, i));
     const scales = displayScales(this.lanes[0], this.reach(this.lanes[0].session.skeleton), this.viewport?.selected ?? 0);
     this.columnScale = scales.column;
     this.ellipsoidScale = scales.ellipsoid;
@@ -337,7 +337,7 @@ export class Controller {
     this.pause();
     this.solver = name;
     if (this.race) { this.race = null; this.homeQ = Float64Array.from(this.main!.skeleton.q); this.buildLanes(); }
-    else if (this.main) { this.main.setSolver(name, this.laneOptions(name, null)); goals.reportSolverProblem(this, 0); }
+    else if (this.main) { this.main.setSolver(name, this.laneOptions(name, null)); solverOptions.reportSolverProblem(this, 0); }
     this.changed();
   }
 
@@ -359,55 +359,21 @@ export class Controller {
     this.changed();
   }
 
+  // ───────────────────────────── the solver's options (solverOptions.ts) ─────────────────────────────
+
   /** Sets solver options (validated: bad values get a message and the previous value stays). */
-  setOptions(partial: Record<string, unknown>): boolean {
-    const { options, messages } = checkOptions(partial);
-    for (const m of messages) this.message(m);
-    if (messages.length) { this.changed(false); return false; }
-    const { iterationsPerFrame, ...rest } = options;
-    if (iterationsPerFrame !== undefined) this.iterationsPerFrame = iterationsPerFrame;
-    this.options = tidyOptions({ ...this.options, ...rest });
-    this.refreshOptions();
-    return true;
-  }
-
+  setOptions(partial: Record<string, unknown>): boolean { return solverOptions.setOptions(this, partial); }
   /** The Variant box: every layer back to the preset of `variant` (the other options stay). */
-  setVariant(variant: Variant): void {
-    if (!(VARIANTS as readonly unknown[]).includes(variant)) { this.message(`The variant must be 'lecture' or 'enhanced'; got ${describeValue(variant)}.`); this.changed(false); return; }
-    this.options = { ...withoutLayers(this.options), variant };
-    this.refreshOptions();
-  }
-
-  /**
-   * A layer's checkbox: on sets the layer's `on` value (registry LAYERS; a numeric layer's field then
-   * edits it), off its `off` value, and switches off the layers that need it.
-   */
-  setLayer(key: LayerKey, on: boolean): void {
-    const spec = LAYERS[key];
-    if (!spec) { this.message(`There is no layer called ${describeValue(key)}.`); return; }
-    const patch: Record<string, unknown> = { [key]: on ? spec.on : spec.off };
-    if (!on) for (const k of LAYER_KEYS) if (LAYERS[k].requires === key) patch[k] = LAYERS[k].off;
-    this.setOptions(patch);
-  }
-
-  /** Every lane's session takes the options again (a new run from the pose shown). */
-  private refreshOptions(): void {
-    this.pause();
-    this.lanes.forEach((l, i) => { l.session.setOptions(this.laneOptions(l.session.solverName, l.variant)); goals.reportSolverProblem(this, i); });
-    this.changed();
-  }
-
-  /** The options of a lane's entry: the page's, or (an entry naming a variant) that variant's preset with the page's other options. */
-  private baseOptions(variant: Variant | null): Partial<SolverOptions> {
-    return variant ? { ...withoutLayers(this.options), variant } : this.options;
-  }
+  setVariant(variant: Variant): void { solverOptions.setVariant(this, variant); }
+  /** A layer's checkbox: on sets the layer's `on` value, off its `off` value, and switches off the layers that need it. */
+  setLayer(key: LayerKey, on: boolean): void { solverOptions.setLayer(this, key, on); }
 
   /**
    * What a lane's solver runs with: its entry's options, and, when the scene has obstacles, the
    * obstacle-avoidance layer on (in either variant) for the solvers that have it (CCD, DLS).
    */
   laneOptions(solver: SolverName, variant: Variant | null): Partial<SolverOptions> {
-    const base = this.baseOptions(variant);
+    const base = entryOptions(this.options, variant);
     return this.avoidsObstacles(solver) ? { ...base, obstacleAvoidance: true } : base;
   }
 
@@ -423,33 +389,16 @@ export class Controller {
   laneVariant(i = 0): PageVariant {
     const l = this.lanes[i];
     if (!l) return this.variant;
-    return variantOf(l.session.solverName, withDefaults(this.baseOptions(l.variant)));
+    return variantOf(l.session.solverName, withDefaults(entryOptions(this.options, l.variant)));
   }
 
   /** The options the panel shows: the page's, complete (the obstacle avoidance the page adds is not among them). */
   effectiveOptions(): SolverOptions { return withDefaults(this.options); }
 
   /** A lane's name: the solver's short name, with its variant when another lane runs the same solver ("CCD (enhanced)"). */
-  laneLabel(i: number): string {
-    const l = this.lanes[i];
-    if (!l) return '';
-    const name = SOLVER_INFO[l.session.solverName].short;
-    const twin = this.lanes.some((o, j) => j !== i && o.session.solverName === l.session.solverName);
-    return twin ? `${name} (${this.laneVariant(i)})` : name;
-  }
-
-  /**
-   * The message of a lane whose solver cannot work on this chain (the session's solverError, e.g.
-   * lecture FABRIK on a prismatic joint), with the way out; null when it works.
-   */
-  solverProblem(i = 0): string | null {
-    const s = this.lanes[i]?.session;
-    const error = s?.solverError;
-    if (!s || !error) return null;
-    // the lecture variant refuses some chains (FABRIK: joints other than hinges, pose goals) that the enhanced one solves
-    const fix = lectureStep(s.solverName, s.options) && s.worksEnhanced() ? ' Choose Enhanced in the Variant box (Solver panel) to solve this chain with it.' : '';
-    return `${this.race ? this.laneLabel(i) : SOLVER_INFO[s.solverName].label}: ${capitalise(error)}${fix}`;
-  }
+  laneLabel(i: number): string { return solverOptions.laneLabel(this, i); }
+  /** The message of a lane whose solver cannot work on this chain, with the way out; null when it works. */
+  solverProblem(i = 0): string | null { return solverOptions.solverProblem(this, i); }
 
   // ───────────────────────────── goals (goals.ts) ─────────────────────────────
 
@@ -508,122 +457,24 @@ export class Controller {
   // ───────────────────────────── reading ─────────────────────────────
 
   /** The status of lane i (mode-aware). */
-  status(i = 0): RunStatus {
-    const s = this.lanes[i]?.session;
-    if (!s) return 'ready';
-    if (this.mode === 'fk') return 'fk';
-    return this.mode === 'ik' ? s.liveStatus() : s.status();
-  }
-
-  /**
-   * What lane i's status does not say (data-testid="status-detail"): the recovery's search in live
-   * IK, why a stalled run makes no progress, the iteration cap; '' otherwise (IkSession.statusDetail).
-   */
-  statusDetail(i = 0): string {
-    const s = this.lanes[i]?.session;
-    if (!s || this.mode === 'fk') return '';
-    return s.statusDetail(this.mode === 'ik');
-  }
-
-  iteration(i = 0): number {
-    const s = this.lanes[i]?.session;
-    if (!s) return 0;
-    return this.mode === 'ik' ? s.liveIterations : s.cursor;
-  }
-
-  error(i = 0): number {
-    const s = this.lanes[i]?.session;
-    if (!s) return 0;
-    return this.mode === 'step' ? s.error : livePositionError(s);
-  }
-
+  status(i = 0): RunStatus { return reading.status(this, i); }
+  /** What lane i's status does not say (data-testid="status-detail"), '' when nothing (IkSession.statusDetail). */
+  statusDetail(i = 0): string { return reading.statusDetail(this, i); }
+  iteration(i = 0): number { return reading.iteration(this, i); }
+  error(i = 0): number { return reading.error(this, i); }
   /** Largest orientation error of lane i's pose goals, radians (0 without them). */
-  orientationError(i = 0): number {
-    const s = this.lanes[i]?.session;
-    if (!s || !this.rotations) return 0;
-    return this.mode === 'step' ? s.orientationError : maxOrientationError(s.problem);
-  }
-
+  orientationError(i = 0): number { return reading.orientationError(this, i); }
   /** The trace explaining what is shown on lane i (the last iteration, or the partial sweep). */
-  trace(i = 0): StepTrace | null {
-    const s = this.lanes[i]?.session;
-    if (!s || this.mode === 'fk') return null;
-    return this.mode === 'ik' ? s.liveTrace : s.trace;
-  }
+  trace(i = 0): StepTrace | null { return reading.trace(this, i); }
 
-  state(): PlaygroundState {
-    const s = this.main;
-    const t: Vec3[] = [];
-    for (let k = 0; k < this.goalCount; k++) t.push([this.targets[3 * k], this.targets[3 * k + 1], this.targets[3 * k + 2]]);
-    return {
-      chain: this.chainId,
-      solver: this.solver,
-      variant: this.variant,
-      mode: this.mode,
-      iteration: this.iteration(),
-      subStep: this.mode === 'step' ? s?.sub ?? 0 : 0,
-      error: this.error(),
-      orientationError: this.orientationError(),
-      status: this.status(),
-      playing: this.playing,
-      q: s ? Array.from(s.skeleton.q) : [],
-      target: t[0] ?? [0, 0, 0],
-      targets: t,
-      rpy: this.rotations ? rpyList(this.rpy) : null,
-      obstacles: this.obstacles.map((o) => ({ center: [o.center[0], o.center[1], o.center[2]] as Vec3, radius: o.radius })),
-      race: this.race ? this.lanes.map((l, i) => ({ solver: l.session.solverName, variant: this.laneVariant(i), iteration: this.iteration(i), error: this.error(i), status: this.status(i) })) : [],
-    };
-  }
+  /** What window.playground.state() returns (readState.ts). */
+  state(): PlaygroundState { return reading.playgroundState(this); }
 
-  /**
-   * The options a link carries, and its variant: the explicit options over the preset ('lecture',
-   * 'enhanced'); for 'custom', every layer that differs from the lecture variant (which a link
-   * without a preset starts from), so that the link rebuilds exactly these options.
-   */
-  linkOptions(): { variant: PageVariant; options: Record<string, number | string | boolean> } {
-    const variant = this.variant;
-    const out: Record<string, unknown> = variant === 'custom' ? withoutLayers(this.options) : { ...this.options };
-    delete out.variant;
-    if (variant === 'custom') {
-      const now = withDefaults(this.options) as unknown as Record<string, unknown>;
-      const lecture = presetOptions('lecture') as unknown as Record<string, unknown>;
-      for (const k of LAYER_KEYS) if (now[k] !== lecture[k]) out[k] = now[k];
-    }
-    if (this.iterationsPerFrame !== ITERATIONS_PER_FRAME_DEFAULT) out.iterationsPerFrame = this.iterationsPerFrame;
-    const options: Record<string, number | string | boolean> = {};
-    for (const [k, v] of Object.entries(out)) if (typeof v === 'number' || typeof v === 'string' || typeof v === 'boolean') options[k] = v;
-    return { variant, options };
-  }
+  /** The options a link carries, and its variant (readState.ts). */
+  linkOptions(): { variant: PageVariant; options: Record<string, number | string | boolean> } { return reading.linkOptions(this); }
 
-  /** What a link needs to rebuild the picture. */
-  linkState(): Omit<LoadConfig, 'variant'> & { chainId: string; variant: PageVariant } {
-    const s = this.main;
-    const t: Vec3[] = [];
-    for (let k = 0; k < this.goalCount; k++) t.push([this.targets[3 * k], this.targets[3 * k + 1], this.targets[3 * k + 2]]);
-    const locked: number[] = [];
-    this.locked.forEach((x, v) => { if (x) locked.push(v); });
-    const q = this.mode === 'step' && s ? Array.from(s.q0) : s ? Array.from(s.skeleton.q) : [];
-    const link = this.linkOptions();
-    return {
-      chainId: this.chainId,
-      chain: this.chainId,
-      chainData: this.chainId.startsWith('imported:') ? this.description ?? undefined : undefined,
-      solver: this.solver,
-      race: this.race,
-      mode: this.mode,
-      q,
-      targets: t,
-      rpy: this.rotations ? rpyList(this.rpy) : null,
-      iteration: this.mode === 'step' ? s?.cursor ?? 0 : 0,
-      sub: this.mode === 'step' ? s?.sub ?? 0 : 0,
-      variant: link.variant,
-      options: link.options as LoadConfig['options'],
-      locked,
-      obstacles: this.obstaclesOn,
-      obstacleList: this.obstacles.map((o) => ({ center: [o.center[0], o.center[1], o.center[2]] as Vec3, radius: o.radius })),
-      camera: this.viewport?.getCamera() ?? null,
-    };
-  }
+  /** What a link needs to rebuild the picture (readState.ts). */
+  linkState(): Omit<LoadConfig, 'variant'> & { chainId: string; variant: PageVariant } { return reading.linkState(this); }
 
   // ───────────────────────────── frame loop (frameLoop.ts) ─────────────────────────────
 
@@ -654,20 +505,6 @@ export class Controller {
     this.viewport?.dispose();
     this.messageListeners.clear();
   }
-}
-
-// ───────────────────────────── helpers ─────────────────────────────
-
-
-
-function livePositionError(s: IkSession): number {
-  let e = 0;
-  const E = s.skeleton.effectorFrame;
-  for (const g of s.problem.goals) {
-    const b = 16 * g.effector;
-    e = Math.max(e, Math.hypot(g.position[0] - E[b + 12], g.position[1] - E[b + 13], g.position[2] - E[b + 14]));
-  }
-  return e;
 }
 
 export { isPreset };

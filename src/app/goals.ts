@@ -7,16 +7,11 @@ import { defaultObstacles } from '../core/chain/defaults';
 import { rotationFromRpy, rpyFromRotation } from '../core/math/transform';
 import { coordinateBound, describeVec, formatNum } from './configuration';
 import type { Controller } from './controller';
+import { reportSolverProblem } from './solverOptions';
 import type { DragPhase } from '../view/viewport';
 
 /** Rounds to 1e-4 (0.1 mm, or 1e-4 rad): dragged targets get short, exact numbers in links. */
 function round4(v: number): number { return Math.round(v * 1e4) / 1e4; }
-
-/** Tells lane i's solver problem (a solver that cannot work on this chain), if there is one. */
-export function reportSolverProblem(c: Controller, i: number): void {
-  const m = c.solverProblem(i);
-  if (m) c.message(m);
-}
 
 /** Moves target k (world, metres). Invalid coordinates get a message and the target stays. */
 export function setTarget(c: Controller, k: number, p: ArrayLike<number>): boolean {
