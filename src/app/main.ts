@@ -6,7 +6,7 @@
  */
 import { Controller } from './controller';
 import { DirectSurface } from '../view/surface';
-import { errorMessage } from './chains';
+import { errorMessage } from '../ui/chainFiles';
 import { h } from '../ui/dom';
 import { SceneBox } from '../ui/sceneBox';
 import { Transport } from '../ui/transport';

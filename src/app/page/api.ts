@@ -5,7 +5,8 @@
 import type { Controller, LoadConfig } from '../controller';
 import type { GizmoMode } from '../../view/viewport';
 import type { PlaygroundState, Vec3 } from '../types';
-import { isPreset, parseUserChain, errorMessage } from '../chains';
+import { isPreset } from '../chains';
+import { parseUserChain, errorMessage } from '../../ui/chainFiles';
 
 /** The scripting interface (documented in src/app/README-scripting.md). */
 export interface PlaygroundApi {

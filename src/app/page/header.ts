@@ -4,13 +4,11 @@
  * the chain menu is ./chainMenu.ts, the Copy link button ./links.ts, Presenter ./presenter.ts.
  */
 import type { Controller } from '../controller';
-import type { Mode } from '../types';
 import { SOLVER_NAMES, type SolverName } from '../../core/ik/types';
 import { SOLVER_LABELS } from '../../core/ik/registry';
 import { h, icon, iconButton } from '../../ui/dom';
+import { MODES, type Mode } from '../../ui/model';
 
-/** the modes in the switch's order (keys 1, 2, 3) */
-const MODES: Mode[] = ['fk', 'ik', 'step'];
 const MODE_LABELS: Record<Mode, string> = { fk: 'FK', ik: 'Live IK', step: 'Step-through' };
 
 /** The solver menu: every solver; the analytic one only on two-link chains; disabled during a race. */

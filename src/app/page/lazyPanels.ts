@@ -6,7 +6,7 @@
  */
 import type { Controller } from '../controller';
 import type { ChainEditor } from '../../ui/chainEditor';
-import { errorMessage } from '../chains';
+import { errorMessage } from '../../ui/chainFiles';
 import { h } from '../../ui/dom';
 import { installDropZone } from '../../ui/urdfImport';
 import { fillSection, type WaitingSections } from './panels';

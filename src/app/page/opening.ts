@@ -8,7 +8,8 @@ import type { LoadConfig } from '../controller';
 import type { ChainDescription } from '../../core/chain/types';
 import type { LinkState } from '../../ui/urlState';
 import type { Message } from '../../ui/model';
-import { isPreset, parseUserChain, errorMessage } from '../chains';
+import { isPreset } from '../chains';
+import { parseUserChain, errorMessage } from '../../ui/chainFiles';
 
 /** The chain the page opens when the link names none it can open. */
 export const DEFAULT_CHAIN = 'planar2';
