@@ -8,6 +8,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Controller as ControllerType, LoadConfig } from '../../src/app/controller';
 import type { Message } from '../../src/ui/model';
 import { loadChain } from '../helpers/chains';
+import { checkConfig } from '../../src/app/configuration';
 
 let Controller: typeof ControllerType;
 const saved = { raf: globalThis.requestAnimationFrame, caf: globalThis.cancelAnimationFrame };
@@ -106,5 +107,24 @@ describe('the controller\'s configuration step', () => {
     expect(s.chain).toBe(`imported:${planar3.name}`);
     expect(s.solver).toBe('dls');
     expect(s.q).toEqual([0.1, 0.2, 0.3]);
+  });
+
+  it('load checks the configuration, then applies the plan: the controller ends with the plan\'s values and tells its messages once', async () => {
+    const config: LoadConfig = { chainData: planar3, solver: 'fabrik', q: [0.1, 0.2, 0.3], locked: [1, 9], obstacles: true, target: [0.9, 0.2, 0] };
+    const fresh = new Controller(null, false);
+    const { plan, messages: planned } = checkConfig(fresh, planar3, `imported:${planar3.name}`, config);
+    fresh.destroy();
+    const { c, messages } = await loaded(config);
+    expect(messages.map((m) => m.text)).toEqual(planned);
+    expect(planned).toHaveLength(1);
+    expect(c.solver).toBe(plan.solver);
+    expect(Array.from(c.homeQ)).toEqual(Array.from(plan.homeQ));
+    expect(Array.from(c.locked)).toEqual(Array.from(plan.locked));
+    expect(Array.from(c.targets)).toEqual(Array.from(plan.targets));
+    expect(c.obstacles).toEqual(plan.obstacles);
+    // the lanes' sessions run the plan: the main lane starts from its pose and holds its locks
+    expect(Array.from(c.main!.q0)).toEqual([0.1, 0.2, 0.3]);
+    expect(Array.from(c.main!.problem.locked)).toEqual([0, 1, 0]);
+    expect(c.main!.problem.obstacles).toBe(c.obstacles);
   });
 });
