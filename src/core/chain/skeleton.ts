@@ -230,9 +230,10 @@ export class Skeleton {
 
   /**
    * The frames of the joints order[from..to), in that order: forward()'s loop body, and placeJoint's.
-   * One loop over a range rather than a function per joint, because forward kinematics is the hot
-   * path of every solver and a call per joint was measured about 10 % slower on snake1000 (the body
-   * is too long for V8 to inline).
+   * One loop over a range rather than a function per joint: forward kinematics is the hot path of
+   * every solver, and forward() calling a per-joint method was measured 25 % slower on snake1000
+   * (CPU time; the body is too long for V8 to inline). This way forward() costs what it did, and
+   * placeJoint one call more (about 4 ns a joint).
    */
   private placeInOrder(from: number, to: number): void {
     const { q, origin: O, jointFrame: J, linkFrame: L, order, parent, qOffset, hinge, plainOrigin } = this;
