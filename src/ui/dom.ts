@@ -1,52 +1,10 @@
 /**
- * A tiny DOM builder. Text always goes in as text (textContent / text nodes), never as HTML, so no
- * user input (chain names, file contents, link values) can ever become markup.
+ * The playground's DOM helpers: the kit's builders (src/ui/kit/dom.ts, shared with the lessons) and
+ * the icons of its buttons.
  */
+import { h, svg, setText, type Attrs } from './kit/dom';
 
-type Child = Node | string | number | null | undefined | false;
-type Attrs = Record<string, string | number | boolean | undefined | null | EventListener>;
-
-export function h<K extends keyof HTMLElementTagNameMap>(tag: K, attrs: Attrs = {}, ...children: Child[]): HTMLElementTagNameMap[K] {
-  const el = document.createElement(tag);
-  setAttrs(el, attrs);
-  append(el, children);
-  return el;
-}
-
-const SVG = 'http://www.w3.org/2000/svg';
-
-export function svg<K extends keyof SVGElementTagNameMap>(tag: K, attrs: Record<string, string | number> = {}, ...children: Child[]): SVGElementTagNameMap[K] {
-  const el = document.createElementNS(SVG, tag);
-  for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, String(v));
-  append(el, children);
-  return el;
-}
-
-function setAttrs(el: HTMLElement, attrs: Attrs): void {
-  for (const [k, v] of Object.entries(attrs)) {
-    if (v === undefined || v === null || v === false) continue;
-    if (k.startsWith('on') && typeof v === 'function') el.addEventListener(k.slice(2), v as EventListener);
-    else if (k === 'class') el.className = String(v);
-    else if (k === 'text') el.textContent = String(v);
-    else if (v === true) el.setAttribute(k, '');
-    else el.setAttribute(k, String(v));
-  }
-}
-
-export function append(el: Element, children: Child[]): void {
-  for (const c of children) {
-    if (c === null || c === undefined || c === false) continue;
-    el.append(typeof c === 'string' || typeof c === 'number' ? document.createTextNode(String(c)) : c);
-  }
-}
-
-/** Sets text only when it changed (cheap to call every update). */
-export function setText(el: Element, text: string): void {
-  if (el.textContent !== text) el.textContent = text;
-}
-
-let idCounter = 0;
-export function uid(prefix = 'kp'): string { return `${prefix}-${++idCounter}`; }
+export { h, setText, uid } from './kit/dom';
 
 /** Icons (24×24, stroke) for the transport buttons; decorative (aria-hidden). */
 const ICONS: Record<string, string> = {

@@ -3,10 +3,33 @@
  * lane (a race shows all of them on one plot), the tolerance as a dashed line, and the iteration shown
  * as a vertical marker. Clicking the plot goes to that iteration.
  */
-import type { Controller } from '../app/controller';
-import { h, svg, setText } from './dom';
-import { num } from './format';
-import { css, PALETTES } from '../view/palette';
+import { h, svg, setText } from './kit/dom';
+import { num, power10 } from './kit/format';
+import { decades, drawTicks, legendItems, linearScale, niceTicks, pointerX, thinned, type LegendEntry } from './kit/plot';
+import { css, PALETTES, type ThemeName } from '../view/palette';
+
+/** One run's errors, as the plot reads them (the app's IkSession has these and more). */
+interface ErrorSource {
+  /** live IK: the last errors, oldest first */
+  readonly liveErrors: Float64Array;
+  readonly liveCount: number;
+  readonly history: { readonly length: number };
+  /** step-through: writes the recorded errors into `out`, returns how many */
+  errors(out: Float64Array): number;
+}
+
+/** What the error plot reads of the playground and may ask of it (the app's Controller has all of it). */
+export interface ErrorPlotModel {
+  readonly mode: 'fk' | 'ik' | 'step';
+  readonly theme: ThemeName;
+  readonly lanes: readonly { readonly session: ErrorSource }[];
+  /** the first lane's run: its tolerance and the iteration shown */
+  readonly main: { readonly options: { readonly tolerance: number }; readonly cursor: number } | null;
+  laneLabel(i: number): string;
+  onChange(listener: () => void): void;
+  pause(): void;
+  goTo(iteration: number): void;
+}
 
 const W = 360, H = 168, PAD_L = 44, PAD_R = 10, PAD_T = 20, PAD_B = 36;
 
@@ -25,7 +48,7 @@ export class ErrorPlot {
   private readonly paths: SVGElement[] = [];
   private xMax = 1;
 
-  constructor(private readonly c: Controller) {
+  constructor(private readonly c: ErrorPlotModel) {
     this.root = svg('svg', { viewBox: `0 0 ${W} ${H}`, class: 'kp-plot-svg', role: 'img', 'aria-label': 'Error per iteration (log scale)' });
     this.grid = svg('g', { class: 'kp-plot-grid' });
     this.curves = svg('g', { class: 'kp-plot-curves' });
@@ -36,9 +59,9 @@ export class ErrorPlot {
     this.summary = h('p', { class: 'kp-sr-only', 'aria-live': 'off' });
     this.root.addEventListener('click', (e) => {
       if (c.mode !== 'step') return;
-      const box = this.root.getBoundingClientRect();
-      const x = ((e.clientX - box.left) / box.width) * W;
-      const it = Math.round(((x - PAD_L) / (W - PAD_L - PAD_R)) * this.xMax);
+      const x = pointerX(this.root, e);
+      if (x === null) return;
+      const it = Math.round(linearScale(0, this.xMax, PAD_L, W - PAD_R).invert(x));
       c.pause();
       c.goTo(Math.max(0, it));
     });
@@ -90,26 +113,18 @@ export class ErrorPlot {
     if (dMax - dMin < 2) dMin = dMax - 2;
     if (dMax - dMin > 12) dMin = dMax - 12;
     this.xMax = xMax;
-    const x = (i: number) => PAD_L + (i / xMax) * (W - PAD_L - PAD_R);
-    const y = (v: number) => {
-      const l = Math.log10(Math.max(v, Math.pow(10, dMin)));
-      return PAD_T + ((dMax - l) / (dMax - dMin)) * (H - PAD_T - PAD_B);
-    };
+    const x = linearScale(0, xMax, PAD_L, W - PAD_R);
+    const decade = linearScale(dMax, dMin, PAD_T, H - PAD_B);
+    // errors below the axis' last decade sit on it
+    const y = (v: number) => decade(Math.log10(Math.max(v, Math.pow(10, dMin))));
     const key = `${dMin},${dMax},${xMax}`;
     if (key !== this.lastKey) {
       this.lastKey = key;
       this.grid.replaceChildren();
-      const step = Math.max(1, Math.ceil((dMax - dMin) / 5));
-      for (let d = dMin; d <= dMax; d += step) {
-        const yy = y(Math.pow(10, d));
-        this.grid.append(svg('line', { x1: PAD_L, x2: W - PAD_R, y1: yy, y2: yy }));
-        this.grid.append(svg('text', { x: PAD_L - 6, y: yy + 4, 'text-anchor': 'end' }, d === 0 ? '1' : `10${superscript(d)}`));
-      }
-      const ticks = niceTicks(xMax);
-      for (const t of ticks) {
-        this.grid.append(svg('line', { x1: x(t), x2: x(t), y1: H - PAD_B, y2: H - PAD_B + 4 }));
-        this.grid.append(svg('text', { x: x(t), y: H - PAD_B + 16, 'text-anchor': 'middle' }, String(t)));
-      }
+      const yTicks = decades(dMin, dMax, 5).map((d) => ({ at: y(Math.pow(10, d)), label: d === 0 ? '1' : power10(d) }));
+      drawTicks(this.grid, 'y', yTicks, { span: [PAD_L, W - PAD_R], labelAt: PAD_L - 6, shift: 4, text: { 'text-anchor': 'end' } });
+      const xTicks = niceTicks(0, xMax, 4, 1).map((t) => ({ at: x(t), label: String(t) }));
+      drawTicks(this.grid, 'x', xTicks, { span: [H - PAD_B, H - PAD_B + 4], labelAt: H - PAD_B + 16, shift: 0, text: { 'text-anchor': 'middle' } });
       this.grid.append(svg('text', { x: W - PAD_R, y: H - 3, 'text-anchor': 'end', class: 'kp-plot-axis' }, 'iteration'));
       this.grid.append(svg('text', { x: 2, y: 11, class: 'kp-plot-axis' }, 'error (m)'));
     }
@@ -117,16 +132,13 @@ export class ErrorPlot {
     this.tol.setAttribute('y1', String(ty));
     this.tol.setAttribute('y2', String(ty));
     // one path per curve, kept between updates; at most one point per unit of the plot's width
-    // (a long run would otherwise make a string of thousands of points ~10 times a second)
     const shown = series.filter((s) => s.n > 0);
     while (this.paths.length < shown.length) this.paths.push(svg('path', { class: 'kp-plot-line' }));
     const dots = shown.length > 0 && shown.every((s) => s.n <= 60);
     const wanted: SVGElement[] = this.paths.slice(0, shown.length);
     shown.forEach((s, k) => {
-      const stride = Math.max(1, Math.ceil(s.n / (W - PAD_L - PAD_R)));
       let d = '';
-      for (let i = 0; i < s.n; i += stride) d += `${i === 0 ? 'M' : 'L'}${x(i).toFixed(1)} ${y(s.values[i]).toFixed(1)}`;
-      if ((s.n - 1) % stride) d += `L${x(s.n - 1).toFixed(1)} ${y(s.values[s.n - 1]).toFixed(1)}`;
+      for (const i of thinned(s.n, W - PAD_L - PAD_R)) d += `${i === 0 ? 'M' : 'L'}${x(i).toFixed(1)} ${y(s.values[i]).toFixed(1)}`;
       const p = this.paths[k];
       if (p.getAttribute('d') !== d) p.setAttribute('d', d);
       if (p.getAttribute('stroke') !== s.color) p.setAttribute('stroke', s.color);
@@ -140,24 +152,18 @@ export class ErrorPlot {
     const legendKey = `${series.map((s) => s.name + s.color).join('|')}|${tol}`;
     if (legendKey !== this.legendKey) {
       this.legendKey = legendKey;
-      this.legend.replaceChildren(...series.map((s) => h('span', { class: 'kp-plot-key' }, h('i', { class: 'kp-swatch', 'data-color': s.color }), s.name)),
-        h('span', { class: 'kp-plot-key' }, h('i', { class: 'kp-swatch kp-swatch-dash' }), `tolerance ${num(tol, 2)} m`));
-      this.legend.querySelectorAll<HTMLElement>('.kp-swatch[data-color]').forEach((el) => { el.style.background = el.dataset.color!; });
+      const entries: LegendEntry[] = [...series, { name: `tolerance ${num(tol, 2)} m`, color: '', dash: '4 3' }];
+      this.legend.replaceChildren(...legendItems(entries, 'span', swatch, { class: 'kp-plot-key' }));
     }
     const last = series[0];
     setText(this.summary, last && last.n ? `Error after ${last.n - 1} iterations: ${num(last.values[last.n - 1], 3)} m.` : '');
   }
 }
 
-function superscript(n: number): string {
-  return String(n).replace('-', '⁻').split('').map((ch) => ('⁰¹²³⁴⁵⁶⁷⁸⁹'['0123456789'.indexOf(ch)] ?? ch)).join('');
-}
-
-function niceTicks(max: number): number[] {
-  const raw = max / 4;
-  const p = Math.pow(10, Math.floor(Math.log10(Math.max(1, raw))));
-  const step = Math.max(1, [1, 2, 5, 10].map((m) => m * p).find((s) => s >= raw) ?? p);
-  const out: number[] = [];
-  for (let t = 0; t <= max; t += step) out.push(t);
-  return out;
+/** A bar in the series' colour (the stylesheet's dashed bar for the tolerance). */
+function swatch(entry: LegendEntry): HTMLElement {
+  if (entry.dash) return h('i', { class: 'kp-swatch kp-swatch-dash' });
+  const el = h('i', { class: 'kp-swatch', 'data-color': entry.color });
+  el.style.background = entry.color;
+  return el;
 }

@@ -11,7 +11,7 @@ import { variantCaption } from '../solverSettings';
 import { withDefaults } from '../../core/ik/solve';
 import { SOLVER_INFO } from '../../core/ik/registry';
 import type { SolverName } from '../../core/ik/types';
-import { h } from './dom';
+import { h } from '../../ui/kit/dom';
 
 /** Which variant the chain widget runs, in words: "DLS: lecture variant", "CCD and DLS: lecture variant, with obstacle avoidance". */
 function variantLine(cfg: ChainWidgetConfig, variant?: string): string {

@@ -5,8 +5,7 @@
  * the page that found it, and replaced by empty progress. If storage is blocked (some private
  * modes), progress lives in memory for the visit and the page says so.
  */
-const PROGRESS_KEY = 'kinematics-lessons/progress';
-const VERSION = 1;
+import { safeStorage } from '../../ui/kit/storage';
 
 interface ExerciseRecord {
   correct: boolean;
@@ -18,6 +17,10 @@ interface ExerciseRecord {
 interface Stored { version: 1; exercises: Record<string, ExerciseRecord> }
 
 type LoadOutcome = 'ok' | 'empty' | 'corrupted' | 'unavailable';
+
+/** Where the progress is stored, and the version of its format. */
+const PROGRESS_KEY = 'kinematics-lessons/progress';
+const VERSION = 1;
 
 function isRecord(x: unknown): x is ExerciseRecord {
   if (typeof x !== 'object' || x === null) return false;
@@ -66,8 +69,9 @@ export class Progress {
   }
 
   private load(): LoadOutcome {
+    this.storage = safeStorage();
     try {
-      this.storage = window.localStorage;
+      if (!this.storage) return 'unavailable';
       const text = this.storage.getItem(PROGRESS_KEY);
       if (text === null) return 'empty';
       const parsed = parseProgress(text);

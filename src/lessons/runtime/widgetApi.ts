@@ -23,19 +23,20 @@ export interface WidgetHandle {
 export type MountWidget = (context: WidgetContext) => WidgetHandle | Promise<WidgetHandle>;
 
 /** Typed readers for config values (the build already checked their kinds). */
-export function cfgNumber(config: WidgetConfig, key: string, fallback: number): number {
-  const v = config[key];
-  return typeof v === 'number' ? v : fallback;
+const isNumber = (x: unknown): x is number => typeof x === 'number';
+const isString = (x: unknown): x is string => typeof x === 'string';
+
+function valueOf<T>(config: WidgetConfig, key: string, is: (x: unknown) => x is T, fallback: T): T {
+  const v: unknown = config[key];
+  return is(v) ? v : fallback;
 }
-export function cfgNumbers(config: WidgetConfig, key: string): number[] | undefined {
-  const v = config[key];
-  return Array.isArray(v) && v.every((x) => typeof x === 'number') ? (v as number[]) : undefined;
+
+function listOf<T>(config: WidgetConfig, key: string, is: (x: unknown) => x is T): T[] | undefined {
+  const v: unknown = config[key];
+  return Array.isArray(v) && v.every(is) ? v : undefined;
 }
-export function cfgString(config: WidgetConfig, key: string, fallback: string): string {
-  const v = config[key];
-  return typeof v === 'string' ? v : fallback;
-}
-export function cfgList(config: WidgetConfig, key: string): string[] | undefined {
-  const v = config[key];
-  return Array.isArray(v) && v.every((x) => typeof x === 'string') ? (v as string[]) : undefined;
-}
+
+export function cfgNumber(config: WidgetConfig, key: string, fallback: number): number { return valueOf(config, key, isNumber, fallback); }
+export function cfgNumbers(config: WidgetConfig, key: string): number[] | undefined { return listOf(config, key, isNumber); }
+export function cfgString(config: WidgetConfig, key: string, fallback: string): string { return valueOf(config, key, isString, fallback); }
+export function cfgList(config: WidgetConfig, key: string): string[] | undefined { return listOf(config, key, isString); }

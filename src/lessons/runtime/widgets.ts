@@ -5,35 +5,22 @@
  */
 import type { MountWidget, WidgetContext, WidgetHandle } from './widgetApi';
 import type { WidgetConfig } from '../widgetTypes';
-import { fmt } from './format';
-import { h, prefersReducedMotion, replaceChildren } from './dom';
+import { fmt } from '../../ui/kit/format';
+import { h, prefersReducedMotion, replaceChildren } from '../../ui/kit/dom';
 
 type Loader = () => Promise<{ mount: MountWidget }>;
 
-const LOADERS: Record<string, Loader> = {
-  chain: () => import('./chainWidget'),
-  suvat: () => import('../widgets/suvat'),
-  motion: () => import('../widgets/motion'),
-  integrators: () => import('../widgets/integrators'),
-  hierarchy: () => import('../widgets/hierarchy'),
-  'joint-types': () => import('../widgets/jointTypes'),
-  'dof-counter': () => import('../widgets/dofCounter'),
-  chain2d: () => import('../widgets/chain2d'),
-  twolink: () => import('../widgets/twolink'),
-  annulus: () => import('../widgets/annulus'),
-  ik2d: () => import('../widgets/ik2d'),
-  race: () => import('../widgets/race'),
-  jacobian: () => import('../widgets/jacobian'),
-  ellipsoid: () => import('../widgets/ellipsoid'),
-  'ik-loop': () => import('../widgets/ikLoop'),
-  inverses: () => import('../widgets/inverses'),
-  perf: () => import('../widgets/perf'),
-  'cosine-triangle': () => import('../widgets/cosineTriangle'),
-  'resolved-rate': () => import('../widgets/resolvedRate'),
-  'error-landscape': () => import('../widgets/errorLandscape'),
-  'null-space': () => import('../widgets/nullSpace'),
-  'code-lab': () => import('../widgets/codeLab'),
-};
+/**
+ * The widget modules: widget type "joint-types" lives in widgets/jointTypes.ts, and so on (Vite makes
+ * each its own chunk). The files that several widgets share are not widgets.
+ */
+const WIDGET_MODULES = import.meta.glob<{ mount: MountWidget }>(['../widgets/*.ts', '!../widgets/{chainBuilders,chainControls,plot,view2d}.ts']);
+
+function loaderOf(type: string): Loader | undefined {
+  if (type === 'chain') return () => import('./chainWidget');
+  const file = type.replace(/-(\w)/g, (_match, letter: string) => letter.toUpperCase());
+  return WIDGET_MODULES[`../widgets/${file}.ts`];
+}
 
 const mounted = new Map<HTMLElement, Promise<WidgetHandle | null>>();
 
@@ -66,7 +53,7 @@ function mountWidget(figure: HTMLElement): Promise<WidgetHandle | null> {
   const promise = (async () => {
     const mountEl = figure.querySelector<HTMLElement>('.widget-mount') ?? figure;
     try {
-      const loader = LOADERS[type];
+      const loader = loaderOf(type);
       if (!loader) throw new Error(`unknown widget type "${type}"`);
       const config = JSON.parse(figure.dataset.config ?? '{}') as WidgetConfig;
       const module = await loader();

@@ -5,8 +5,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber, cfgNumbers } from '../runtime/widgetApi';
-import { h, s, slider, drawingWidth } from '../runtime/dom';
-import { fmt, deg } from '../runtime/format';
+import { h, svg as s } from '../../ui/kit/dom';
+import { slider, drawingWidth } from '../runtime/controls';
+import { fmt, deg } from '../../ui/kit/format';
 import { View2D, type Vec2 } from './view2d';
 import { twoLinkIK, slideTheta1, slideTheta2, workspaceAnnulus, createTwoLinkSolution, type TwoLinkAngles } from '../../core/ik/analytic';
 import { Skeleton } from '../../core/chain/skeleton';

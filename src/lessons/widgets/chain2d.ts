@@ -9,8 +9,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgList, cfgNumbers, cfgString } from '../runtime/widgetApi';
-import { h, s, button, drawingWidth } from '../runtime/dom';
-import { fmt } from '../runtime/format';
+import { h, svg as s } from '../../ui/kit/dom';
+import { button, drawingWidth } from '../runtime/controls';
+import { fmt } from '../../ui/kit/format';
 import { loadSkeleton } from '../runtime/chains';
 import { View2D, project, type Plane } from './view2d';
 import { chainExtent, effectorIn, jointSliders, formatVariable } from './chainControls';

@@ -4,8 +4,9 @@
  */
 import type { Skeleton } from '../../core/chain/skeleton';
 import { VariableUnit } from '../../core/chain/skeleton';
-import { h, slider, type Slider } from '../runtime/dom';
-import { fmt } from '../runtime/format';
+import { h } from '../../ui/kit/dom';
+import { slider, type Slider } from '../runtime/controls';
+import { fmt } from '../../ui/kit/format';
 import { project, type Plane } from './view2d';
 
 interface JointSliders {

@@ -10,7 +10,8 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgString } from '../runtime/widgetApi';
-import { h, button, drawingWidth, uniqueId } from '../runtime/dom';
+import { h, uid } from '../../ui/kit/dom';
+import { button, drawingWidth } from '../runtime/controls';
 import { loadChain, loadSkeleton } from '../runtime/chains';
 import { View2D } from './view2d';
 import { chainExtent } from './chainControls';
@@ -33,7 +34,7 @@ export const mount: MountWidget = async ({ mount: el, config, setState }) => {
   const spec = LABS[name];
   const key = `${STORAGE_PREFIX}${name}`;
 
-  const editorId = uniqueId('lab-code');
+  const editorId = uid('lab-code');
   const editor = h('textarea', {
     id: editorId, class: 'lab-code', rows: spec.template.split('\n').length + 1, spellcheck: 'false',
     autocomplete: 'off', autocapitalize: 'off', wrap: 'off', 'aria-describedby': `${editorId}-help`,

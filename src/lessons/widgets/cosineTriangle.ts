@@ -11,8 +11,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber } from '../runtime/widgetApi';
-import { h, s as svg, slider, drawingWidth } from '../runtime/dom';
-import { fmt, deg } from '../runtime/format';
+import { h, svg as svg } from '../../ui/kit/dom';
+import { slider, drawingWidth } from '../runtime/controls';
+import { fmt, deg } from '../../ui/kit/format';
 import { View2D, type Vec2 } from './view2d';
 import { Skeleton } from '../../core/chain/skeleton';
 import { twoLinkChain } from './chainBuilders';

@@ -4,7 +4,8 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgList } from '../runtime/widgetApi';
-import { h, button, select } from '../runtime/dom';
+import { h } from '../../ui/kit/dom';
+import { button, select } from '../runtime/controls';
 import { loadSkeleton } from '../runtime/chains';
 import { JOINT_DOF, JOINT_TYPES, type JointType } from '../../core/chain/types';
 

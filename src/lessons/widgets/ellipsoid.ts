@@ -7,8 +7,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber, cfgNumbers, cfgString } from '../runtime/widgetApi';
-import { h, s, drawingWidth, slider } from '../runtime/dom';
-import { fmt } from '../runtime/format';
+import { h, svg as s } from '../../ui/kit/dom';
+import { drawingWidth, slider } from '../runtime/controls';
+import { fmt } from '../../ui/kit/format';
 import { loadSkeleton } from '../runtime/chains';
 import { View2D, type Plane } from './view2d';
 import { chainExtent, effectorIn, jointSliders } from './chainControls';

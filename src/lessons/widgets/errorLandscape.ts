@@ -12,8 +12,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber, cfgNumbers, cfgString } from '../runtime/widgetApi';
-import { h, s, button, slider, columnWidth, uniqueId } from '../runtime/dom';
-import { fmt, deg } from '../runtime/format';
+import { h, svg as s, uid } from '../../ui/kit/dom';
+import { button, slider, columnWidth } from '../runtime/controls';
+import { fmt, deg } from '../../ui/kit/format';
 import { loadSkeleton } from '../runtime/chains';
 import { View2D, type Vec2 } from './view2d';
 import { chainExtent } from './chainControls';
@@ -101,7 +102,7 @@ export const mount: MountWidget = async ({ mount: el, config, setState, setLive 
 
   const stepSlider = slider({ label: 'Iterations shown', min: 0, max: iterations, step: 1, value: shown, format: (x) => String(x), onInput: (x) => { shown = x; draw(); } });
   const toggles = h('div', { class: 'widget-row' }, ...SOLVERS.map((x) => {
-    const id = uniqueId('landscape-show');
+    const id = uid('landscape-show');
     const box = h('input', { type: 'checkbox', id, checked: true });
     box.addEventListener('change', () => { if (box.checked) visible.add(x.key); else visible.delete(x.key); draw(); });
     return h('label', { for: id, class: 'lock-box' }, box, ' ', h('span', { class: 'swatch', style: `background:${x.color}` }), ` ${x.label}`);

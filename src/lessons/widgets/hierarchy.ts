@@ -5,7 +5,8 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgString } from '../runtime/widgetApi';
-import { h, drawingWidth, slider, type Slider } from '../runtime/dom';
+import { h } from '../../ui/kit/dom';
+import { drawingWidth, slider, type Slider } from '../runtime/controls';
 import { loadSkeleton } from '../runtime/chains';
 import { View2D, type Plane } from './view2d';
 import { chainExtent, variableRange, formatVariable } from './chainControls';

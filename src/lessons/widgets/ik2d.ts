@@ -7,8 +7,9 @@
 import type { MountWidget } from '../runtime/widgetApi';
 import { optionsFrom } from '../chainConfig';
 import { cfgList, cfgNumbers, cfgString, cfgNumber } from '../runtime/widgetApi';
-import { h, s, button, drawingWidth } from '../runtime/dom';
-import { fmt, deg } from '../runtime/format';
+import { h, svg as s } from '../../ui/kit/dom';
+import { button, drawingWidth } from '../runtime/controls';
+import { fmt, deg } from '../../ui/kit/format';
 import { loadSkeleton } from '../runtime/chains';
 import { solverFor, SOLVER_LABELS } from '../runtime/solvers';
 import { variantCaption } from '../solverSettings';

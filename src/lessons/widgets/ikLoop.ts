@@ -5,8 +5,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber, cfgNumbers, cfgString } from '../runtime/widgetApi';
-import { h, button, select, drawingWidth } from '../runtime/dom';
-import { fmt, deg } from '../runtime/format';
+import { h } from '../../ui/kit/dom';
+import { button, select, drawingWidth } from '../runtime/controls';
+import { fmt, deg } from '../../ui/kit/format';
 import { loadSkeleton } from '../runtime/chains';
 import { View2D, type Plane } from './view2d';
 import { chainExtent } from './chainControls';

@@ -5,8 +5,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber, cfgString } from '../runtime/widgetApi';
-import { h, slider, select, columnWidth } from '../runtime/dom';
-import { fmt, sci } from '../runtime/format';
+import { h } from '../../ui/kit/dom';
+import { slider, select, columnWidth } from '../runtime/controls';
+import { fmt, sci } from '../../ui/kit/format';
 import { LinePlot, legend, type Series } from './plot';
 import {
   INTEGRATION_METHODS, integrate, integrationError, measureOrder, springMotion, linearDragMotion, constantAccelerationMotion,

@@ -7,8 +7,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumbers, cfgString } from '../runtime/widgetApi';
-import { h, drawingWidth } from '../runtime/dom';
-import { fmt } from '../runtime/format';
+import { h } from '../../ui/kit/dom';
+import { drawingWidth } from '../runtime/controls';
+import { fmt } from '../../ui/kit/format';
 import { loadSkeleton } from '../runtime/chains';
 import { View2D } from './view2d';
 import { chainExtent, jointSliders } from './chainControls';

@@ -6,8 +6,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumbers, cfgString } from '../runtime/widgetApi';
-import { h, drawingWidth } from '../runtime/dom';
-import { fmt, sci } from '../runtime/format';
+import { h } from '../../ui/kit/dom';
+import { drawingWidth } from '../runtime/controls';
+import { fmt, sci } from '../../ui/kit/format';
 import { loadSkeleton } from '../runtime/chains';
 import { View2D, project, type Plane } from './view2d';
 import { chainExtent, effectorIn, jointSliders } from './chainControls';

@@ -5,8 +5,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgList } from '../runtime/widgetApi';
-import { h, s, button, slider } from '../runtime/dom';
-import { fmt } from '../runtime/format';
+import { h, svg as s } from '../../ui/kit/dom';
+import { button, slider } from '../runtime/controls';
+import { fmt } from '../../ui/kit/format';
 import { Skeleton, VariableUnit } from '../../core/chain/skeleton';
 import { JOINT_DOF, type ChainDescription, type JointType } from '../../core/chain/types';
 

@@ -5,8 +5,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber, cfgString } from '../runtime/widgetApi';
-import { h, s, slider, button, drawingWidth } from '../runtime/dom';
-import { fmt } from '../runtime/format';
+import { h, svg as s } from '../../ui/kit/dom';
+import { slider, button, drawingWidth } from '../runtime/controls';
+import { fmt } from '../../ui/kit/format';
 import { LinePlot, legend, type Series } from './plot';
 import { positionAt, velocityAt, launchVelocity, apex, timeOfFlight, range } from '../../core/motion/trajectory';
 

@@ -9,8 +9,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber, cfgNumbers, cfgString } from '../runtime/widgetApi';
-import { h, s, button, slider, select, drawingWidth } from '../runtime/dom';
-import { fmt, deg, sci } from '../runtime/format';
+import { h, svg as s } from '../../ui/kit/dom';
+import { button, slider, select, drawingWidth } from '../runtime/controls';
+import { fmt, deg, sci } from '../../ui/kit/format';
 import { loadSkeleton } from '../runtime/chains';
 import { View2D } from './view2d';
 import { chainExtent } from './chainControls';

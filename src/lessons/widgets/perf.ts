@@ -5,8 +5,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgList, cfgNumber } from '../runtime/widgetApi';
-import { h, button } from '../runtime/dom';
-import { fmt } from '../runtime/format';
+import { h } from '../../ui/kit/dom';
+import { button } from '../runtime/controls';
+import { fmt } from '../../ui/kit/format';
 import { loadChain } from '../runtime/chains';
 import { solverFor, SOLVER_LABELS } from '../runtime/solvers';
 import { Skeleton } from '../../core/chain/skeleton';

@@ -3,8 +3,9 @@
  * cursor that can be dragged (shared between plots by the widget that owns them), linear or log y.
  * Drawing only: the numbers come from the core.
  */
-import { s } from '../runtime/dom';
-import { fmt, power10 } from '../runtime/format';
+import { svg as s } from '../../ui/kit/dom';
+import { power10 } from '../../ui/kit/format';
+import { decades, drawTicks, legendItems, lineSwatch, linearScale, niceTicks, pointerX, tickLabel, type LegendEntry, type Scale } from '../../ui/kit/plot';
 
 export interface Series {
   name: string;
@@ -31,28 +32,15 @@ interface PlotOptions {
   includeZero?: boolean;
 }
 
-/** Ticks at 1, 2 or 5 × 10^k covering [a, b], about `count` of them. */
-export function niceTicks(a: number, b: number, count = 5): number[] {
-  if (!(b > a)) return [a];
-  const raw = (b - a) / count;
-  const mag = Math.pow(10, Math.floor(Math.log10(raw)));
-  const step = [1, 2, 5, 10].map((k) => k * mag).find((k) => k >= raw) ?? 10 * mag;
-  const ticks: number[] = [];
-  for (let t = Math.ceil(a / step - 1e-9) * step; t <= b + step * 1e-9; t += step) ticks.push(Math.abs(t) < step * 1e-9 ? 0 : t);
-  return ticks;
-}
-
-function tickLabel(t: number, step: number): string {
-  const digits = Math.max(0, Math.min(4, -Math.floor(Math.log10(step) + 1e-9)));
-  return fmt(t, digits);
-}
-
 export class LinePlot {
   readonly svg: SVGSVGElement;
   private readonly w: number;
   private readonly h: number;
   private readonly m = { left: 52, right: 12, top: 24, bottom: 36 };
   private x0 = 0; private x1 = 1; private y0 = 0; private y1 = 1;
+  /** data → pixels (y: its log10 on a log plot) */
+  private sx: Scale = linearScale(0, 1, 0, 1);
+  private sv: Scale = linearScale(0, 1, 0, 1);
   private readonly dataLayer: SVGGElement;
   private readonly axisLayer: SVGGElement;
   private readonly cursorLine: SVGLineElement;
@@ -80,11 +68,8 @@ export class LinePlot {
     this.cursorListener = listener;
     let dragging = false;
     const toX = (event: PointerEvent) => {
-      const ctm = this.svg.getScreenCTM();
-      if (!ctm) return null;
-      const p = new DOMPoint(event.clientX, event.clientY).matrixTransform(ctm.inverse());
-      const x = this.x0 + ((p.x - this.m.left) / (this.w - this.m.left - this.m.right)) * (this.x1 - this.x0);
-      return Math.max(this.x0, Math.min(this.x1, x));
+      const px = pointerX(this.svg, event);
+      return px === null ? null : Math.max(this.x0, Math.min(this.x1, this.sx.invert(px)));
     };
     this.svg.style.cursor = 'ew-resize';
     this.svg.addEventListener('pointerdown', (event) => {
@@ -103,11 +88,7 @@ export class LinePlot {
     this.svg.addEventListener('pointercancel', stop);
   }
 
-  private sx(x: number): number { return this.m.left + ((x - this.x0) / (this.x1 - this.x0 || 1)) * (this.w - this.m.left - this.m.right); }
-  private sy(y: number): number {
-    const v = this.options.log ? Math.log10(Math.max(y, 1e-300)) : y;
-    return this.h - this.m.bottom - ((v - this.y0) / (this.y1 - this.y0 || 1)) * (this.h - this.m.top - this.m.bottom);
-  }
+  private sy(y: number): number { return this.sv(this.options.log ? Math.log10(Math.max(y, 1e-300)) : y); }
 
   setSeries(series: Series[]): void {
     this.series = series;
@@ -134,6 +115,8 @@ export class LinePlot {
     }
     if (x1 - x0 < 1e-12) x1 = x0 + 1;
     this.x0 = x0; this.x1 = x1; this.y0 = y0; this.y1 = y1;
+    this.sx = linearScale(x0, x1, this.m.left, this.w - this.m.right);
+    this.sv = linearScale(y0, y1, this.h - this.m.bottom, this.m.top);
     this.drawAxes();
     this.drawData();
     this.drawCursor();
@@ -145,28 +128,21 @@ export class LinePlot {
     const g = this.axisLayer;
     g.replaceChildren();
     g.append(s('rect', { x: m.left, y: m.top, width: w - m.left - m.right, height: h - m.top - m.bottom, fill: '#fbfcfd', stroke: '#9aa3ae' }));
+    const grid = { stroke: '#e3e7ec' };
+    const text = (anchor: string) => ({ 'font-size': 10, 'text-anchor': anchor, class: 'svg-muted' });
     const xt = niceTicks(this.x0, this.x1, 5);
     const xstep = xt.length > 1 ? xt[1] - xt[0] : 1;
-    for (const t of xt) {
-      const x = this.sx(t);
-      g.append(s('line', { x1: x, x2: x, y1: m.top, y2: h - m.bottom, stroke: '#e3e7ec' }));
-      g.append(s('text', { x, y: h - m.bottom + 13, 'font-size': 10, 'text-anchor': 'middle', class: 'svg-muted' }, tickLabel(t, xstep)));
-    }
+    const xTicks = xt.map((t) => ({ at: this.sx(t), label: tickLabel(t, xstep) }));
+    drawTicks(g, 'x', xTicks, { span: [m.top, h - m.bottom], labelAt: h - m.bottom + 13, shift: 0, line: grid, text: text('middle') });
+    const yStyle = { span: [m.left, w - m.right] as [number, number], labelAt: m.left - 4, shift: 3, line: grid, text: text('end') };
     if (o.log) {
-      const every = Math.max(1, Math.ceil((this.y1 - this.y0) / 6)); // at most about six labelled decades
-      for (let e = Math.ceil(this.y0); e <= this.y1; e += every) {
-        const y = this.sy(Math.pow(10, e));
-        g.append(s('line', { x1: m.left, x2: w - m.right, y1: y, y2: y, stroke: '#e3e7ec' }));
-        g.append(s('text', { x: m.left - 4, y: y + 3, 'font-size': 10, 'text-anchor': 'end', class: 'svg-muted' }, power10(e)));
-      }
+      // at most about six labelled decades
+      drawTicks(g, 'y', decades(this.y0, this.y1, 6).map((e) => ({ at: this.sy(Math.pow(10, e)), label: power10(e) })), yStyle);
     } else {
       const yt = niceTicks(this.y0, this.y1, 4);
       const ystep = yt.length > 1 ? yt[1] - yt[0] : 1;
-      for (const t of yt) {
-        const y = this.sy(t);
-        g.append(s('line', { x1: m.left, x2: w - m.right, y1: y, y2: y, stroke: t === 0 ? '#9aa3ae' : '#e3e7ec' }));
-        g.append(s('text', { x: m.left - 4, y: y + 3, 'font-size': 10, 'text-anchor': 'end', class: 'svg-muted' }, tickLabel(t, ystep)));
-      }
+      // the zero line darker
+      drawTicks(g, 'y', yt.map((t) => ({ at: this.sy(t), label: tickLabel(t, ystep), line: t === 0 ? { stroke: '#9aa3ae' } : undefined })), yStyle);
     }
     g.append(s('text', { x: (m.left + w - m.right) / 2, y: h - 6, 'font-size': 11, 'text-anchor': 'middle' }, o.xLabel));
     g.append(s('text', { x: 12, y: (m.top + h - m.bottom) / 2, 'font-size': 11, 'text-anchor': 'middle', transform: `rotate(-90 12 ${(m.top + h - m.bottom) / 2})` }, o.yLabel));
@@ -232,14 +208,9 @@ function valueAt(se: Series, x: number): number | null {
 }
 
 /** An HTML legend for a set of series. */
-export function legend(series: { name: string; color: string; dash?: string }[]): HTMLUListElement {
+export function legend(series: LegendEntry[]): HTMLUListElement {
   const ul = document.createElement('ul');
   ul.className = 'legend';
-  for (const se of series) {
-    const li = document.createElement('li');
-    const sw = s('svg', { width: 22, height: 8, 'aria-hidden': 'true' }, s('line', { x1: 1, x2: 21, y1: 4, y2: 4, stroke: se.color, 'stroke-width': 3, 'stroke-dasharray': se.dash ?? null }));
-    li.append(sw, document.createTextNode(se.name));
-    ul.append(li);
-  }
+  ul.append(...legendItems(series, 'li', lineSwatch));
   return ul;
 }

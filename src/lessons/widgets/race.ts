@@ -10,8 +10,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber, cfgNumbers, cfgString } from '../runtime/widgetApi';
-import { h, slider, drawingWidth } from '../runtime/dom';
-import { fmt, sci } from '../runtime/format';
+import { h } from '../../ui/kit/dom';
+import { slider, drawingWidth } from '../runtime/controls';
+import { fmt, sci } from '../../ui/kit/format';
 import { loadChain } from '../runtime/chains';
 import { solverFor } from '../runtime/solvers';
 import { View2D, project, type Plane, type Vec2 } from './view2d';

@@ -9,8 +9,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumbers, cfgString } from '../runtime/widgetApi';
-import { h, button, slider, drawingWidth } from '../runtime/dom';
-import { fmt } from '../runtime/format';
+import { h } from '../../ui/kit/dom';
+import { button, slider, drawingWidth } from '../runtime/controls';
+import { fmt } from '../../ui/kit/format';
 import { loadSkeleton } from '../runtime/chains';
 import { View2D } from './view2d';
 import { chainExtent } from './chainControls';

@@ -4,8 +4,9 @@
  * (suvatResiduals). Leaving a box empty means "unknown".
  */
 import type { MountWidget } from '../runtime/widgetApi';
-import { h, button, uniqueId } from '../runtime/dom';
-import { fmt } from '../runtime/format';
+import { h, uid } from '../../ui/kit/dom';
+import { button } from '../runtime/controls';
+import { fmt } from '../../ui/kit/format';
 import { solveSuvat, suvatResiduals, SuvatError, SUVAT_VARIABLES, type SuvatKnown, type SuvatSolution, type SuvatVariable } from '../../core/motion/suvat';
 import { parseTypedNumber } from '../exerciseTypes';
 
@@ -39,7 +40,7 @@ function equationChecks(m: SuvatSolution): { text: string; ok: boolean }[] {
 export const mount: MountWidget = ({ mount: el, config, setState, setLive }) => {
   const inputs = {} as Record<SuvatVariable, HTMLInputElement>;
   const rows = SUVAT_VARIABLES.map((name) => {
-    const id = uniqueId(`suvat-${name}`);
+    const id = uid(`suvat-${name}`);
     const input = h('input', { id, type: 'text', inputmode: 'decimal', autocomplete: 'off', spellcheck: 'false', class: 'suvat-input', placeholder: 'unknown' });
     const initial = config[name];
     if (typeof initial === 'number') input.value = String(initial);

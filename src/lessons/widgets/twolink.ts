@@ -6,8 +6,9 @@
  */
 import type { MountWidget } from '../runtime/widgetApi';
 import { cfgNumber } from '../runtime/widgetApi';
-import { h, s, slider, drawingWidth } from '../runtime/dom';
-import { fmt, deg, sci } from '../runtime/format';
+import { h, svg as s } from '../../ui/kit/dom';
+import { slider, drawingWidth } from '../runtime/controls';
+import { fmt, deg, sci } from '../../ui/kit/format';
 import { View2D } from './view2d';
 import { Skeleton } from '../../core/chain/skeleton';
 import { twoLinkChain } from './chainBuilders';

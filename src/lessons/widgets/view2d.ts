@@ -3,7 +3,7 @@
  * to an SVG viewBox, y up. Draws what the core computed (the skeleton's world frames), and offers
  * draggable points (targets) that also move with the arrow keys. No kinematics here.
  */
-import { s } from '../runtime/dom';
+import { svg as s } from '../../ui/kit/dom';
 import type { Skeleton } from '../../core/chain/skeleton';
 import { JointKind } from '../../core/chain/skeleton';
 

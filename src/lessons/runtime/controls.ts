@@ -1,52 +1,8 @@
 /**
- * Tiny DOM builders for the lesson runtime and widgets. Text always goes in as text (textContent,
- * createTextNode), never as HTML: nothing a student types, and nothing from a file, is parsed as markup.
+ * The lessons' form controls (a labelled slider with its value, a button, a select) and the widths
+ * their drawings get, built with the kit's DOM builder (src/ui/kit/dom.ts).
  */
-type Child = Node | string | number | null | undefined | false;
-type Attrs = Record<string, string | number | boolean | null | undefined>;
-
-export function h<K extends keyof HTMLElementTagNameMap>(tag: K, attrs: Attrs = {}, ...children: Child[]): HTMLElementTagNameMap[K] {
-  const el = document.createElement(tag);
-  setAttrs(el, attrs);
-  append(el, children);
-  return el;
-}
-
-const SVG_NS = 'http://www.w3.org/2000/svg';
-
-export function s<K extends keyof SVGElementTagNameMap>(tag: K, attrs: Attrs = {}, ...children: Child[]): SVGElementTagNameMap[K] {
-  const el = document.createElementNS(SVG_NS, tag);
-  setAttrs(el, attrs);
-  append(el, children);
-  return el;
-}
-
-export function setAttrs(el: Element, attrs: Attrs): void {
-  for (const [key, value] of Object.entries(attrs)) {
-    if (value === null || value === undefined || value === false) el.removeAttribute(key);
-    else el.setAttribute(key, value === true ? '' : String(value));
-  }
-}
-
-export function append(el: Node, children: Child[]): void {
-  for (const c of children) {
-    if (c === null || c === undefined || c === false) continue;
-    el.appendChild(typeof c === 'string' || typeof c === 'number' ? document.createTextNode(String(c)) : c);
-  }
-}
-
-/** Replaces an element's children. */
-export function replaceChildren(el: Element, ...children: Child[]): void {
-  el.replaceChildren();
-  append(el, children);
-}
-
-let uid = 0;
-/** A page-unique id for labels and ARIA references. */
-export function uniqueId(prefix: string): string {
-  uid += 1;
-  return `${prefix}-${uid}`;
-}
+import { h, uid, type Attrs } from '../../ui/kit/dom';
 
 /** A labelled range slider with its value shown next to it. */
 export interface Slider {
@@ -57,7 +13,7 @@ export interface Slider {
 }
 
 export function slider(opts: { label: string; min: number; max: number; step: number; value: number; format: (x: number) => string; onInput: (x: number) => void }): Slider {
-  const id = uniqueId('slider');
+  const id = uid('slider');
   const input = h('input', { type: 'range', id, min: opts.min, max: opts.max, step: opts.step, value: opts.value });
   const out = h('output', { for: id, class: 'slider-value' }, opts.format(opts.value));
   const update = () => {
@@ -84,14 +40,10 @@ export function button(label: string, onClick: () => void, attrs: Attrs = {}): H
 
 /** A <select> of options (value, label). */
 export function select(label: string, options: [string, string][], value: string, onChange: (v: string) => void): { root: HTMLElement; input: HTMLSelectElement } {
-  const id = uniqueId('select');
+  const id = uid('select');
   const input = h('select', { id }, ...options.map(([v, l]) => h('option', { value: v, selected: v === value }, l)));
   input.addEventListener('change', () => onChange(input.value));
   return { root: h('div', { class: 'select' }, h('label', { for: id }, label), input), input };
-}
-
-export function prefersReducedMotion(): boolean {
-  return typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
 }
 
 /**
