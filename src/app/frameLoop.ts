@@ -69,6 +69,8 @@ export class FrameLoop {
   /** the frame being run: its time (ms, the rAF clock) and the time since the last one (s); fields, not arguments, so that the call boxes no number */
   private frameNow = 0;
   private frameDt = 0;
+  /** when the frame's work began (performance.now(), ms) */
+  private frameStart = 0;
 
   /** `sync` is the scene sync: the sessions' state into the scene (it must not allocate). */
   constructor(private readonly host: LoopHost, private readonly sync: () => void) {
@@ -116,9 +118,10 @@ export class FrameLoop {
   private frame(notify: boolean, draw: boolean): void {
     const now = this.frameNow;
     const t0 = performance.now();
+    this.frameStart = t0;
     let work = false;
     if (this.host.mode === 'ik') work = this.solveLive();
-    else if (this.host.mode === 'step' && this.host.playing) { work = true; this.play(t0); }
+    else if (this.host.mode === 'step' && this.host.playing) { work = true; this.play(); }
     const changed = this.dirty;
     if (this.dirty) {
       this.timedSync();
@@ -149,7 +152,7 @@ export class FrameLoop {
   }
 
   /** Play: `speed` iterations a second on every lane still running, for at most PLAY_FRAME_MS of the frame. */
-  private play(t0: number): void {
+  private play(): void {
     const host = this.host, lanes = host.lanes;
     this.acc += this.frameDt * host.speed;
     let steps = Math.floor(this.acc);
@@ -166,7 +169,7 @@ export class FrameLoop {
       this.dirty = true;
       this.pending = true;
       if (stop) { host.playing = false; break; }
-      if (performance.now() - t0 > PLAY_FRAME_MS) break;
+      if (performance.now() - this.frameStart > PLAY_FRAME_MS) break;
     }
     if (!this.anyActive()) host.playing = false;
   }

@@ -1,5 +1,5 @@
 /**
- * The playground controller's configuration step (src/app/controller.ts load → apply), without a page:
+ * The playground controller's configuration step (src/app/controller.ts load: configuration.ts checkConfig, then apply), without a page:
  * no surface (so no three.js viewport) and a stubbed frame clock. Each invalid part of a configuration
  * gets a message and a sensible default while the valid parts are applied; a chain that cannot be
  * loaded leaves the previous one in place.
