@@ -13,7 +13,7 @@ import { rotationFromRpy } from '../core/math/transform';
 import { analyticSupport } from '../core/ik/analytic';
 import { SOLVER_NAMES, type Obstacle, type SolverName, type SolverOptions, type Variant } from '../core/ik/types';
 import { LAYER_KEYS, VARIANTS, presetOptions } from '../core/ik/registry';
-import { checkRace, parseRaceEntry } from './race';
+import { checkRace, parseRaceEntry } from '../ui/race';
 import { MAX_RECORDED, type IkSession } from './session';
 import type { Mode, RaceEntry, Vec3 } from './types';
 import { checkOptions } from '../ui/params';

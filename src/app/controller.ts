@@ -16,7 +16,7 @@ import { SOLVER_NAMES, type Obstacle, type SolverName, type SolverOptions, type 
 import { hasLayer, variantOf, type LayerKey } from '../core/ik/registry';
 import { withDefaults } from '../core/ik/solve';
 import { IkSession } from './session';
-import { checkRace, parseRaceEntry } from './race';
+import { checkRace, parseRaceEntry } from '../ui/race';
 import { isPreset, loadPreset } from './chains';
 import { checkSize, errorMessage } from '../ui/chainFiles';
 import type { Mode, PageVariant, PlaygroundState, RaceEntry, RunStatus } from './types';
