@@ -138,7 +138,7 @@ export class ErrorPlot {
     const wanted: SVGElement[] = this.paths.slice(0, shown.length);
     shown.forEach((s, k) => {
       let d = '';
-      for (const i of thinned(s.n, W - PAD_L - PAD_R)) d += `${i === 0 ? 'M' : 'L'}${x(i).toFixed(1)} ${y(s.values[i]).toFixed(1)}`;
+      thinned(s.n, W - PAD_L - PAD_R, (i) => { d += `${i === 0 ? 'M' : 'L'}${x(i).toFixed(1)} ${y(s.values[i]).toFixed(1)}`; });
       const p = this.paths[k];
       if (p.getAttribute('d') !== d) p.setAttribute('d', d);
       if (p.getAttribute('stroke') !== s.color) p.setAttribute('stroke', s.color);

@@ -119,9 +119,12 @@ describe('kit plot scales', () => {
   });
 
   it('thinned: the first, every stride-th and the last sample, at most about `most` of them', () => {
-    expect(thinned(5, 306)).toEqual([0, 1, 2, 3, 4]);
-    expect(thinned(0, 306)).toEqual([]);
-    const t = thinned(5000, 306);
+    const visited = (n: number, most: number) => { const out: number[] = []; thinned(n, most, (i) => out.push(i)); return out; };
+    expect(visited(5, 306)).toEqual([0, 1, 2, 3, 4]);
+    expect(visited(0, 306)).toEqual([]);
+    expect(visited(7, 3)).toEqual([0, 3, 6]);
+    expect(visited(8, 3)).toEqual([0, 3, 6, 7]);
+    const t = visited(5000, 306);
     expect(t[0]).toBe(0);
     expect(t[t.length - 1]).toBe(4999);
     expect(t.length).toBeLessThanOrEqual(307);

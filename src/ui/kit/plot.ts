@@ -81,15 +81,14 @@ export function pointerX(root: SVGSVGElement, event: MouseEvent): number | null 
 }
 
 /**
- * The samples of a curve of n values to draw when at most `most` fit across the plot: every
+ * Visits the samples of a curve of n values to draw when at most `most` fit across the plot: every
  * stride-th one, and the last (a long run would otherwise make a string of thousands of points).
+ * A callback rather than a list, so that a plot redrawn ten times a second allocates no array.
  */
-export function thinned(n: number, most: number): number[] {
+export function thinned(n: number, most: number, visit: (i: number) => void): void {
   const stride = Math.max(1, Math.ceil(n / most));
-  const out: number[] = [];
-  for (let i = 0; i < n; i += stride) out.push(i);
-  if ((n - 1) % stride) out.push(n - 1);
-  return out;
+  for (let i = 0; i < n; i += stride) visit(i);
+  if ((n - 1) % stride) visit(n - 1);
 }
 
 /** A legend entry: a series' name, colour and dash pattern (none: a solid line). */
