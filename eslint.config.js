@@ -81,13 +81,15 @@ export default tseslint.config(
   },
   {
     // The lessons reach the playground only through its widget entry (src/app/widget.ts, loaded lazily by
-    // src/lessons/runtime/chainWidget.ts) and the widget's types (src/app/types.ts, type imports only).
+    // src/lessons/runtime/chainWidget.ts) and the widget's types (src/app/types.ts, type imports only);
+    // from src/ui they take only the kit they share with the panels (src/ui/kit: DOM, formatting, plots, storage).
     files: ['src/lessons/**/*.ts'],
     rules: {
       '@typescript-eslint/no-restricted-imports': ['error', {
         patterns: [
           { group: ['**/app/*', '!**/app/widget', '!**/app/types'], message: 'src/lessons imports the app only through src/app/widget.ts (docs/ARCHITECTURE.md).' },
           { group: ['**/app/types'], allowTypeImports: true, message: 'src/lessons imports only types from src/app/types.ts (docs/ARCHITECTURE.md).' },
+          { regex: '(^|/)ui/(?!kit/)', message: 'src/lessons imports from src/ui only its kit, src/ui/kit (docs/ARCHITECTURE.md).' },
         ],
       }],
     },
@@ -97,4 +99,14 @@ export default tseslint.config(
   uiImports(['src/ui/*.ts'], '^(?!\\./|\\.\\./(core|view)/|\\.\\./styles/[\\w-]+\\.css$)', '^\\.\\./view/(?!palette$)'),
   // the same rule one folder down (src/ui/kit), where `../` is src/ui itself
   uiImports(['src/ui/*/*.ts'], '^(?!\\./|\\.\\./(?!\\.\\./)|\\.\\./\\.\\./(core|view)/)', '^\\.\\./\\.\\./view/(?!palette$)'),
+  {
+    // The kit (src/ui/kit: DOM, formatting, plots, storage) is shared by the panels and the lesson widgets,
+    // so it imports only itself: a lesson page that uses it loads nothing of the playground.
+    files: ['src/ui/kit/**/*.ts'],
+    rules: {
+      '@typescript-eslint/no-restricted-imports': ['error', {
+        patterns: [{ regex: '^(?!\\./)', message: 'src/ui/kit imports only itself (the lessons share it; docs/ARCHITECTURE.md).' }],
+      }],
+    },
+  },
 );

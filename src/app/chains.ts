@@ -15,9 +15,6 @@ export const PRESETS: readonly Preset[] = presets;
 
 const PRESET_NAMES: readonly string[] = PRESETS.map((p) => p.name);
 
-// main.ts and controller.ts still import these from here (issue 13: until they import src/ui/chainFiles.ts)
-export { checkSize, errorMessage, parseUserChain } from '../ui/chainFiles';
-
 export function isPreset(name: string): boolean {
   return PRESET_NAMES.includes(name);
 }

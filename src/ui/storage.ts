@@ -6,13 +6,10 @@
 import type { ChainDescription } from '../core/chain/types';
 import { validateChain } from '../core/chain/validate';
 import { MAX_PLAYGROUND_JOINTS } from './chainFiles';
+import { safeStorage as storage } from './kit/storage';
 
 const KEY = 'kinematics-playground/chains/v1';
 const MAX_CHAINS = 8;
-
-function storage(): Storage | null {
-  try { return window.localStorage; } catch { return null; }
-}
 
 /** The stored chains, and a message if the storage was corrupted (it is then reset). */
 export function loadStoredChains(): { chains: ChainDescription[]; problem: string | null } {
