@@ -17,7 +17,7 @@ import { hasLayer, variantOf, type LayerKey } from '../core/ik/registry';
 import { withDefaults } from '../core/ik/solve';
 import { IkSession } from './session';
 import { checkRace, parseRaceEntry } from '../ui/race';
-import { isPreset, loadPreset } from './chains';
+import { loadPreset } from './chains';
 import { checkSize, errorMessage } from '../ui/chainFiles';
 import type { Mode, PageVariant, PlaygroundState, RaceEntry, RunStatus } from './types';
 import { ITERATIONS_PER_FRAME_DEFAULT } from '../ui/params';
@@ -508,7 +508,4 @@ export class Controller {
   }
 }
 
-export { isPreset };
 export type { LoadConfig } from './configuration';
-export { JACOBIAN_SOLVERS } from './sceneSync';
-export { FRAME_BUDGET_MS, isActive } from './frameLoop';

@@ -8,13 +8,13 @@
 import type { Skeleton } from '../core/chain/skeleton';
 import { createEllipsoidWorkspace, manipulabilityEllipsoid, type EllipsoidWorkspace } from '../core/chain/ellipsoid';
 import type { Obstacle, SolverName, StepTrace, Variant } from '../core/ik/types';
+import { JACOBIAN_SOLVERS } from '../core/ik/registry';
 import type { IkSession } from './session';
 import type { Mode } from './types';
 import type { ShowOptions } from '../ui/model';
 import type { LaneInput } from '../view/chainScene';
 import type { Viewport } from '../view/viewport';
 
-export const JACOBIAN_SOLVERS: readonly SolverName[] = ['jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls'];
 
 /** One solver session and what its scene lane is drawn from. */
 export interface Lane {

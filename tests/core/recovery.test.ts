@@ -19,7 +19,7 @@ import { loadChain } from '../helpers/chains';
 
 const ENHANCED = withDefaults({ variant: 'enhanced' });
 
-/** The page's default pose (src/app/controller.ts defaultPoses): every angle min(0.3, 1.2/n), clamped. */
+/** The page's default pose (src/core/chain/defaults.ts defaultPoses): every angle min(0.3, 1.2/n), clamped. */
 function homePose(sk: Skeleton): Float64Array {
   const s = Math.min(0.3, 1.2 / sk.dof);
   sk.setQ(new Float64Array(sk.dof).fill(s));

@@ -361,7 +361,7 @@ test.describe('playground', () => {
     // hundred frames, and until then every floating-point temporary is a heap number
     expect(await run(1500, false)).toBe(1500);
     // the page writes its state into the address bar 0.8 s after a change while live IK runs
-    // (app/main.ts scheduleUrl): snake1000's link holds 1000 joint values, and building it allocates
+    // (app/page/links.ts AddressBar.follow): snake1000's link holds 1000 joint values, and building it allocates
     // ≈ 150 kB, ≈ 500 B a frame when that lands inside the sampling (2 runs in 20 on a loaded
     // machine). Let it happen before.
     await page.waitForTimeout(1000);

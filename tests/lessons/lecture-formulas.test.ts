@@ -862,7 +862,7 @@ describe('lesson 10: obstacles switch the avoidance layer on, and the greedy CCD
   it('planar10 from straight to (0.2, 1.6) past the playground’s default sphere (centre (1.36, 0.68), radius 0.48): DLS in 9 iterations; CCD stalls after 12 sweeps, 1.96 m short', async () => {
     const { dlsSolver } = await import('../../src/core/ik/dls');
     const { solve } = await import('../../src/core/ik/solve');
-    // the sphere the playground puts between this start and target (src/app/controller.ts defaultObstacles):
+    // the sphere the playground puts between this start and target (src/core/chain/defaults.ts defaultObstacles):
     // the midpoint of the tip's start (3, 0) and the target, moved 15 % towards the root; radius min(0.16·reach, 0.6·gap)
     const mid = [(3 + 0.2) / 2, (0 + 1.6) / 2], center: [number, number, number] = [0.85 * mid[0], 0.85 * mid[1], 0];
     const gap = Math.min(Math.hypot(0.2 - center[0], 1.6 - center[1]), Math.hypot(3 - center[0], center[1]));

@@ -5,6 +5,7 @@
  * "Loading…" until it arrives.
  */
 import type { Controller } from '../controller';
+import { JACOBIAN_SOLVERS } from '../../core/ik/registry';
 import { h, setText } from '../../ui/dom';
 import { FormulaPanel } from '../../ui/formula';
 import { JointsPanel } from '../../ui/joints';
@@ -67,7 +68,7 @@ export class Panels {
    * and copies the scene's description of the pose into "Pose in words".
    */
   sync(c: Controller, poseDescription: string): void {
-    this.waiting.jacobian.dataset.relevant = String(c.mode === 'fk' || ['jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls'].includes(c.solver));
+    this.waiting.jacobian.dataset.relevant = String(c.mode === 'fk' || JACOBIAN_SOLVERS.includes(c.solver));
     setText(this.poseText, poseDescription);
   }
 }

@@ -74,6 +74,9 @@ export const SOLVER_INFO: Readonly<Record<SolverName, SolverInfo>> = {
 
 export const SOLVER_NAMES_IN_MENU_ORDER: readonly SolverName[] = ['analytic', 'ccd', 'jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls', 'fabrik'];
 
+/** The methods that invert the Jacobian (the lecture's "Jacobian inversion" slides): the Jacobian panel, columns and ellipsoid are theirs. */
+export const JACOBIAN_SOLVERS: readonly SolverName[] = ['jacobian-transpose', 'pseudo-inverse', 'dls', 'sdls'];
+
 /** Full names for menus (SOLVER_INFO's labels). */
 export const SOLVER_LABELS: Readonly<Record<SolverName, string>> = Object.fromEntries(
   SOLVER_NAMES_IN_MENU_ORDER.map((s) => [s, SOLVER_INFO[s].label]),
