@@ -13,6 +13,13 @@ import { flat, line, lit, withInstanceColor } from './materials';
 
 const ARC_SEGMENTS = 48;
 
+/** A geometry whose positions (xyz triples in `positions`) are rewritten every frame. */
+function dynamicGeometry(positions: Float32Array): THREE.BufferGeometry {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(positions, 3).setUsage(THREE.DynamicDrawUsage));
+  return g;
+}
+
 /** A flat sector (pie slice) plus a ribbon along its rim, in the plane normal to a hinge axis. */
 class ArcMesh {
   readonly group = new THREE.Group();
@@ -23,15 +30,13 @@ class ArcMesh {
 
   constructor(color: number, fillOpacity: number, rimOpacity: number) {
     this.fillPos = new Float32Array(3 * (ARC_SEGMENTS + 2));
-    const fillGeo = new THREE.BufferGeometry();
-    fillGeo.setAttribute('position', new THREE.BufferAttribute(this.fillPos, 3).setUsage(THREE.DynamicDrawUsage));
+    const fillGeo = dynamicGeometry(this.fillPos);
     const idx: number[] = [];
     for (let s = 0; s < ARC_SEGMENTS; s++) idx.push(0, s + 1, s + 2);
     fillGeo.setIndex(idx);
     this.fill = new THREE.Mesh(fillGeo, flat(color, fillOpacity));
     this.rimPos = new Float32Array(3 * 2 * (ARC_SEGMENTS + 1));
-    const rimGeo = new THREE.BufferGeometry();
-    rimGeo.setAttribute('position', new THREE.BufferAttribute(this.rimPos, 3).setUsage(THREE.DynamicDrawUsage));
+    const rimGeo = dynamicGeometry(this.rimPos);
     const ridx: number[] = [];
     for (let s = 0; s < ARC_SEGMENTS; s++) ridx.push(2 * s, 2 * s + 1, 2 * s + 2, 2 * s + 1, 2 * s + 3, 2 * s + 2);
     rimGeo.setIndex(ridx);
@@ -286,10 +291,7 @@ export class EllipsoidOverlay {
     this.mesh.visible = true;
   }
 
-  dispose(): void {
-    this.mesh.geometry.dispose();
-    this.outline.geometry.dispose();
-  }
+  dispose(): void { this.mesh.geometry.dispose(); this.outline.geometry.dispose(); }
 }
 
 /** The effector's positions over the iterations: a dot per iteration joined by a line. */
@@ -304,8 +306,7 @@ export class TrailOverlay {
     this.dots.count = 0;
     this.dots.frustumCulled = false;
     this.linePos = new Float32Array(3 * capacity);
-    const g = new THREE.BufferGeometry();
-    g.setAttribute('position', new THREE.BufferAttribute(this.linePos, 3).setUsage(THREE.DynamicDrawUsage));
+    const g = dynamicGeometry(this.linePos);
     g.setDrawRange(0, 0);
     this.line = new THREE.Line(g, line(palette.trail, 0.7));
     this.line.frustumCulled = false;
@@ -351,8 +352,7 @@ export class FabrikOverlay {
   constructor(palette: Palette, private readonly radius: number, readonly capacity = 2048) {
     this.pos = new Float32Array(3 * capacity);
     this.dist = new Float32Array(capacity);
-    const g = new THREE.BufferGeometry();
-    g.setAttribute('position', new THREE.BufferAttribute(this.pos, 3).setUsage(THREE.DynamicDrawUsage));
+    const g = dynamicGeometry(this.pos);
     // the dashes' arc length, kept up to date here (computeLineDistances would allocate every frame)
     g.setAttribute('lineDistance', new THREE.BufferAttribute(this.dist, 1).setUsage(THREE.DynamicDrawUsage));
     g.setDrawRange(0, 0);

@@ -57,14 +57,7 @@ export function norm(a: Float64Array, n: number = a.length): number {
  * out = A·B, with A m×k, B k×n, out m×n.
  * `out` must not alias `a` or `b`.
  */
-export function matMul(
-  out: Float64Array,
-  a: Float64Array,
-  b: Float64Array,
-  m: number,
-  k: number,
-  n: number,
-): Float64Array {
+export function matMul(out: Float64Array, a: Float64Array, b: Float64Array, m: number, k: number, n: number): Float64Array {
   // i-p-j order: row i of out accumulates a_ip · (row p of B); every inner loop walks memory
   // contiguously in row-major storage.
   for (let i = 0; i < m; i++) {
@@ -83,14 +76,8 @@ export function matMul(
  * out = Aᵀ·B, with A k×m (so Aᵀ is m×k), B k×n, out m×n.
  * `out` must not alias `a` or `b`.
  */
-export function matTransposeMul(
-  out: Float64Array,
-  a: Float64Array,
-  b: Float64Array,
-  m: number,
-  k: number,
-  n: number,
-): Float64Array {
+export function matTransposeMul(out: Float64Array, a: Float64Array, b: Float64Array,
+  m: number, k: number, n: number): Float64Array {
   const size = m * n;
   for (let i = 0; i < size; i++) out[i] = 0;
   // out_ij = Σ_p a_pi b_pj: for each row p of A and B, add the outer product (row p of A)ᵀ(row p of B).
@@ -110,14 +97,8 @@ export function matTransposeMul(
  * out = A·Bᵀ, with A m×k, B n×k (so Bᵀ is k×n), out m×n.
  * `out` must not alias `a` or `b`.
  */
-export function matMulTranspose(
-  out: Float64Array,
-  a: Float64Array,
-  b: Float64Array,
-  m: number,
-  k: number,
-  n: number,
-): Float64Array {
+export function matMulTranspose(out: Float64Array, a: Float64Array, b: Float64Array,
+  m: number, k: number, n: number): Float64Array {
   // out_ij = (row i of A)·(row j of B): two contiguous rows per entry.
   for (let i = 0; i < m; i++) {
     const ai = i * k;
@@ -157,13 +138,7 @@ export function jjt(out: Float64Array, J: Float64Array, m: number, n: number): F
  * [Buss §4].
  * `out` must not alias `v`.
  */
-export function mulJt(
-  out: Float64Array,
-  J: Float64Array,
-  v: Float64Array,
-  m: number,
-  n: number,
-): Float64Array {
+export function mulJt(out: Float64Array, J: Float64Array, v: Float64Array, m: number, n: number): Float64Array {
   for (let j = 0; j < n; j++) out[j] = 0;
   // Σᵢ vᵢ · (row i of J): contiguous rows.
   for (let i = 0; i < m; i++) {
@@ -178,13 +153,7 @@ export function mulJt(
  * out = J·x (length m), with J m×n and x of length n.
  * `out` must not alias `x`.
  */
-export function mulJ(
-  out: Float64Array,
-  J: Float64Array,
-  x: Float64Array,
-  m: number,
-  n: number,
-): Float64Array {
+export function mulJ(out: Float64Array, J: Float64Array, x: Float64Array, m: number, n: number): Float64Array {
   for (let i = 0; i < m; i++) {
     const ri = i * n;
     let s = 0;
@@ -198,12 +167,7 @@ export function mulJ(
  * out = A + s·I, with A m×m. With s = λ² this builds the damped matrix J Jᵀ + λ² I [Buss §6].
  * `out` may alias `a` (in place).
  */
-export function addScaledIdentity(
-  out: Float64Array,
-  a: Float64Array,
-  m: number,
-  s: number,
-): Float64Array {
+export function addScaledIdentity(out: Float64Array, a: Float64Array, m: number, s: number): Float64Array {
   const size = m * m;
   if (out !== a) for (let i = 0; i < size; i++) out[i] = a[i];
   for (let i = 0; i < m; i++) out[i * m + i] += s;
@@ -265,12 +229,7 @@ export function choleskyFactor(L: Float64Array, A: Float64Array, m: number): boo
  * back substitution Lᵀ x = y. Writes x into `out` (length m).
  * `out` may alias `b`.
  */
-export function choleskySubstitute(
-  out: Float64Array,
-  L: Float64Array,
-  b: Float64Array,
-  m: number,
-): Float64Array {
+export function choleskySubstitute(out: Float64Array, L: Float64Array, b: Float64Array, m: number): Float64Array {
   // L y = b:  y_i = (b_i − Σ_{p<i} L_ip y_p) / L_ii. Reads b_i before writing out_i, so out may be b.
   for (let i = 0; i < m; i++) {
     const ri = i * m;
@@ -293,13 +252,7 @@ export function choleskySubstitute(
  * Returns false if A is not positive definite; `out` is then zero-filled (never NaN).
  * Aliasing: `out` may alias `b`; `work` may alias `A` (A is then destroyed).
  */
-export function choleskySolve(
-  out: Float64Array,
-  A: Float64Array,
-  b: Float64Array,
-  m: number,
-  work: Float64Array,
-): boolean {
+export function choleskySolve(out: Float64Array, A: Float64Array, b: Float64Array, m: number, work: Float64Array): boolean {
   if (!choleskyFactor(work, A, m)) {
     out.fill(0, 0, m);
     return false;
@@ -375,13 +328,7 @@ export function luFactor(LU: Float64Array, pivots: Int32Array, A: Float64Array, 
  * Solves A·x = b given `LU` and `pivots` from a successful `luFactor`: x = U⁻¹ L⁻¹ P b.
  * `out` may alias `b`.
  */
-function luSubstitute(
-  out: Float64Array,
-  LU: Float64Array,
-  pivots: Int32Array,
-  b: Float64Array,
-  m: number,
-): Float64Array {
+function luSubstitute(out: Float64Array, LU: Float64Array, pivots: Int32Array, b: Float64Array, m: number): Float64Array {
   if (out !== b) for (let i = 0; i < m; i++) out[i] = b[i];
   // P b: apply the recorded row swaps in order.
   for (let k = 0; k < m; k++) {
@@ -415,14 +362,8 @@ function luSubstitute(
  * to working precision (see `luFactor`); `out` is then zero-filled (never NaN).
  * Aliasing: `out` may alias `b`; `work` may alias `A` (A is then destroyed).
  */
-export function luSolve(
-  out: Float64Array,
-  A: Float64Array,
-  b: Float64Array,
-  m: number,
-  work: Float64Array,
-  pivots: Int32Array,
-): boolean {
+export function luSolve(out: Float64Array, A: Float64Array, b: Float64Array,
+  m: number, work: Float64Array, pivots: Int32Array): boolean {
   if (!luFactor(work, pivots, A, m)) {
     out.fill(0, 0, m);
     return false;
@@ -748,12 +689,7 @@ export function svd(J: Float64Array, m: number, n: number, ws: SvdWorkspace): Sv
  * `svd` is the workspace after `svd(J, m, n, ws)`; its `coef` buffer is used as scratch.
  * `out` may alias `e` (square J only, since lengths differ otherwise).
  */
-export function pseudoInverseApply(
-  out: Float64Array,
-  svd: SvdWorkspace,
-  e: Float64Array,
-  cutoffRatio = 0.01,
-): Float64Array {
+export function pseudoInverseApply(out: Float64Array, svd: SvdWorkspace, e: Float64Array, cutoffRatio = 0.01): Float64Array {
   cutoffBox[0] = cutoffRatio;
   return pseudoInverseApplyIn(out, svd, e, cutoffBox);
 }

@@ -27,11 +27,7 @@ export function rotationVectorFromQuat(out: Float64Array, o: number, q: Float64A
 }
 
 /** out = a ⊗ b (apply b first, then a); out may alias a or b. */
-export function quatMultiply(
-  out: Float64Array, o: number,
-  a: Float64Array, ao: number,
-  b: Float64Array, bo: number,
-): Float64Array {
+export function quatMultiply(out: Float64Array, o: number, a: Float64Array, ao: number, b: Float64Array, bo: number): Float64Array {
   const ax = a[ao], ay = a[ao + 1], az = a[ao + 2], aw = a[ao + 3];
   const bx = b[bo], by = b[bo + 1], bz = b[bo + 2], bw = b[bo + 3];
   out[o] = aw * bx + ax * bw + ay * bz - az * by;

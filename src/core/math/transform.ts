@@ -73,11 +73,7 @@ export function setFromOrigin(
  * out = a · b for rigid transforms (the last row is taken to be 0 0 0 1).
  * `out` may alias `a` or `b` only if the offsets are equal (the inputs are read before writing).
  */
-export function multiplyRigid(
-  out: Float64Array, oo: number,
-  a: Float64Array, ao: number,
-  b: Float64Array, bo: number,
-): Float64Array {
+export function multiplyRigid(out: Float64Array, oo: number, a: Float64Array, ao: number, b: Float64Array, bo: number): Float64Array {
   const a00 = a[ao], a10 = a[ao + 1], a20 = a[ao + 2];
   const a01 = a[ao + 4], a11 = a[ao + 5], a21 = a[ao + 6];
   const a02 = a[ao + 8], a12 = a[ao + 9], a22 = a[ao + 10];

@@ -336,14 +336,8 @@ interface ErrorSeries {
 }
 
 /** Integrates `motion` from t = 0 with `method` and measures the error at every sample. */
-export function integrationError(
-  method: IntegrationMethod,
-  motion: ExampleMotion,
-  x0: number | ArrayLike<number>,
-  v0: number | ArrayLike<number>,
-  dt: number,
-  steps: number,
-): ErrorSeries {
+export function integrationError(method: IntegrationMethod, motion: ExampleMotion, x0: number | ArrayLike<number>,
+  v0: number | ArrayLike<number>, dt: number, steps: number): ErrorSeries {
   const samples = integrate(method, motion.accel, x0, v0, dt, steps);
   const { n } = samples;
   const start = samples.x.subarray(0, n);
@@ -398,14 +392,8 @@ export function compareIntegrators(
  * Expect ≈ 1 for the Euler methods and ≈ 4 for RK4 while dt is small but the error is still well
  * above rounding (≈ 1e-13).
  */
-export function measureOrder(
-  method: IntegrationMethod,
-  motion: ExampleMotion,
-  x0: number | ArrayLike<number>,
-  v0: number | ArrayLike<number>,
-  duration: number,
-  steps: number,
-): number {
+export function measureOrder(method: IntegrationMethod, motion: ExampleMotion, x0: number | ArrayLike<number>,
+  v0: number | ArrayLike<number>, duration: number, steps: number): number {
   const coarse = integrationError(method, motion, x0, v0, duration / steps, steps).maxPositionError;
   const fine = integrationError(method, motion, x0, v0, duration / (2 * steps), 2 * steps).maxPositionError;
   return Math.log2(coarse / fine);

@@ -116,12 +116,8 @@ export function apex(p0: ArrayLike<number>, v0: ArrayLike<number>, g: ArrayLike<
  * and takes the later root, the one on the way down. Returns null if the particle never gets there
  * (ground above the apex). Returns 0 when already there and not rising.
  */
-export function timeOfFlight(
-  p0: ArrayLike<number>,
-  v0: ArrayLike<number>,
-  g: ArrayLike<number> = GRAVITY_DOWN_Z,
-  groundHeight: number = heightOf(p0, g),
-): number | null {
+export function timeOfFlight(p0: ArrayLike<number>, v0: ArrayLike<number>,
+  g: ArrayLike<number> = GRAVITY_DOWN_Z, groundHeight: number = heightOf(p0, g)): number | null {
   const gMagnitude = gravityMagnitude(g);
   const h0 = heightOf(p0, g);
   const upSpeed = -(v0[0] * g[0] + v0[1] * g[1] + v0[2] * g[2]) / gMagnitude;
@@ -133,13 +129,8 @@ export function timeOfFlight(
 }
 
 /** Where the particle lands on `groundHeight` (default: the launch height), in m; null if never. */
-export function landingPoint(
-  p0: ArrayLike<number>,
-  v0: ArrayLike<number>,
-  g: ArrayLike<number> = GRAVITY_DOWN_Z,
-  groundHeight: number = heightOf(p0, g),
-  out: Float64Array = new Float64Array(3),
-): Float64Array | null {
+export function landingPoint(p0: ArrayLike<number>, v0: ArrayLike<number>, g: ArrayLike<number> = GRAVITY_DOWN_Z,
+  groundHeight: number = heightOf(p0, g), out: Float64Array = new Float64Array(3)): Float64Array | null {
   const t = timeOfFlight(p0, v0, g, groundHeight);
   return t === null ? null : positionAt(p0, v0, g, t, out);
 }
@@ -149,12 +140,8 @@ export function landingPoint(
  * point on `groundHeight` (default: the launch height); null if it never lands there.
  * On level ground with g along −z this is the textbook R = v0²·sin(2θ)/|g|.
  */
-export function range(
-  p0: ArrayLike<number>,
-  v0: ArrayLike<number>,
-  g: ArrayLike<number> = GRAVITY_DOWN_Z,
-  groundHeight: number = heightOf(p0, g),
-): number | null {
+export function range(p0: ArrayLike<number>, v0: ArrayLike<number>,
+  g: ArrayLike<number> = GRAVITY_DOWN_Z, groundHeight: number = heightOf(p0, g)): number | null {
   const t = timeOfFlight(p0, v0, g, groundHeight);
   if (t === null) return null;
   // displacement d = v0·t + ½·g·t², minus its component along g
