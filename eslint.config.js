@@ -1,6 +1,7 @@
 // Lint: typescript-eslint's recommended rules, plus the layer rules of docs/ARCHITECTURE.md
 // ("The layers and their arrows", "The lint rules"). Each layer may import only the layers below it:
 //   core ← view ← ui ← app;   lessons → core, and the app only through its widget entry;
+//   ui/kit (DOM, formatting, plots, storage) imports only itself, and is all that the lessons take from src/ui;
 //   build-time code (src/lessons/build) is imported only by the lessons' vite plugin, tests, bench and scripts.
 // src/core imports nothing from three.js, the DOM or the other layers, so it runs in Node, a worker or the page alike.
 import tseslint from 'typescript-eslint';

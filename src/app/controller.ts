@@ -9,7 +9,8 @@
  * - readState.ts: the readings, state() and what a link carries.
  * The actions that rebuild the lanes (load, setMode, setSolver, setRace) and run the solvers (Step,
  * Play) are here.
- */import { Skeleton } from '../core/chain/skeleton';
+ */
+import { Skeleton } from '../core/chain/skeleton';
 import type { ChainDescription } from '../core/chain/types';
 import { analyticSupport } from '../core/ik/analytic';
 import { SOLVER_NAMES, type Obstacle, type SolverName, type SolverOptions, type StepTrace, type Variant } from '../core/ik/types';

@@ -1,7 +1,7 @@
 // What the playground's panels may know of the page (docs/ARCHITECTURE.md): the ui layer imports
 // nothing from src/app. The panels receive a PlaygroundModel (state to read, actions to call, change
-// notifications); the app's Controller is one (src/app/page/panels.ts, lazyPanels.ts and widget.ts hand it to the
-// panels, and TypeScript checks there that it has every member below). Also here: the words the model speaks in
+// notifications); the app's Controller is one (src/app/main.ts, page/panels.ts, page/lazyPanels.ts and widget.ts hand it
+// to the panels, and TypeScript checks there that it has every member below). Also here: the words the model speaks in
 // (modes, variants, race entries, run statuses) and the constants the panels show (the play speeds).
 import type { Skeleton } from '../core/chain/skeleton';
 import type { ChainDescription } from '../core/chain/types';

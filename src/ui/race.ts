@@ -1,6 +1,6 @@
 /**
  * Race entries: a solver, which runs the page's variant ('ccd'), or a solver and a variant
- * ('ccd:enhanced'). Read by the link reader (./urlState.ts) and the app's controller (load, setRace). No DOM.
+ * ('ccd:enhanced'). Read by the link reader (./urlState.ts) and the app (configuration.ts checkConfig for a load, controller.ts setRace). No DOM.
  */
 import { VARIANTS } from '../core/ik/registry';
 import { SOLVER_NAMES, type SolverName, type Variant } from '../core/ik/types';
