@@ -12,6 +12,15 @@ const noBuild = {
   message: 'Only build-time code imports src/lessons/build (the vite plugin, tests, bench, scripts): the page must not (docs/ARCHITECTURE.md).',
 };
 
+/** No `..` after a folder name or `./` (`./../app`, `../core/../app`): it would walk around the prefixes a layer rule allows. */
+const noDetour = { regex: '(^\\./|[^./]/)\\.\\.(/|$)', message: 'Write an import path without a `..` after a folder name or `./` (the layer rules read the path as written; docs/ARCHITECTURE.md).' };
+
+/** The same layer rules for `import()`: a dynamic import of the app from the ui or the lessons (the widget entry is loaded by import.meta.glob). */
+const noDynamicApp = ['error', {
+  selector: 'ImportExpression > Literal[value=/(^|\\/)app\\//]',
+  message: 'src/ui and src/lessons do not import the app, not even with import() (docs/ARCHITECTURE.md).',
+}];
+
 /**
  * The ui layer's rule for the files `files`: `refused` matches every import they may not make, `viewTypes`
  * the view modules (all but the palette) they may import types from only.
@@ -24,8 +33,10 @@ function uiImports(files, refused, viewTypes) {
         patterns: [
           { regex: refused, message: 'src/ui imports only src/core, the view (src/view/palette.ts; other view modules for types only), stylesheets and itself; never src/app: a panel receives a PlaygroundModel (src/ui/model.ts; docs/ARCHITECTURE.md).' },
           { regex: viewTypes, allowTypeImports: true, message: 'src/ui imports from the view only its palette, and types (docs/ARCHITECTURE.md).' },
+          noDetour,
         ],
       }],
+      'no-restricted-syntax': noDynamicApp,
     },
   };
 }
@@ -76,6 +87,7 @@ export default tseslint.config(
       'no-restricted-imports': ['error', {
         patterns: [
           { regex: '^(?!three(/|$)|\\./|\\.\\./core/)', message: 'src/view imports only src/core, three.js and itself (docs/ARCHITECTURE.md).' },
+          noDetour,
         ],
       }],
     },
@@ -91,23 +103,24 @@ export default tseslint.config(
           { group: ['**/app/*', '!**/app/widget', '!**/app/types'], message: 'src/lessons imports the app only through src/app/widget.ts (docs/ARCHITECTURE.md).' },
           { group: ['**/app/types'], allowTypeImports: true, message: 'src/lessons imports only types from src/app/types.ts (docs/ARCHITECTURE.md).' },
           { regex: '(^|/)ui/(?!kit/)', message: 'src/lessons imports from src/ui only its kit, src/ui/kit (docs/ARCHITECTURE.md).' },
+          noDetour,
         ],
       }],
+      'no-restricted-syntax': noDynamicApp,
     },
   },
   // The panels (src/ui) import only the core, the view's palette (and the view's other modules for their
   // types), stylesheets and src/ui itself; never the app: they receive a PlaygroundModel (src/ui/model.ts).
   uiImports(['src/ui/*.ts'], '^(?!\\./|\\.\\./(core|view)/|\\.\\./styles/[\\w-]+\\.css$)', '^\\.\\./view/(?!palette$)'),
-  // the same rule one folder down (src/ui/kit), where `../` is src/ui itself
-  uiImports(['src/ui/*/*.ts'], '^(?!\\./|\\.\\./(?!\\.\\./)|\\.\\./\\.\\./(core|view)/)', '^\\.\\./\\.\\./view/(?!palette$)'),
   {
     // The kit (src/ui/kit: DOM, formatting, plots, storage) is shared by the panels and the lesson widgets,
     // so it imports only itself: a lesson page that uses it loads nothing of the playground.
     files: ['src/ui/kit/**/*.ts'],
     rules: {
       '@typescript-eslint/no-restricted-imports': ['error', {
-        patterns: [{ regex: '^(?!\\./)', message: 'src/ui/kit imports only itself (the lessons share it; docs/ARCHITECTURE.md).' }],
+        patterns: [{ regex: '^(?!\\./)', message: 'src/ui/kit imports only itself (the lessons share it; docs/ARCHITECTURE.md).' }, noDetour],
       }],
+      'no-restricted-syntax': noDynamicApp,
     },
   },
 );

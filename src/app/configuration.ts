@@ -3,8 +3,9 @@
  * against the chain and the playground as it is into a `ConfigPlan` (every value the playground will
  * take) and a list of messages, one per invalid part, which gets a sensible default while the rest
  * is applied. `checkConfig` changes nothing (tests/app/configuration.test.ts calls it alone); the
- * controller then applies the plan. Also here: the wording helpers the checks' messages share with
- * the controller's actions, and the options' bookkeeping (the layers against the variant's preset).
+ * controller then applies the plan. Also here: `replayLink`, the last part of applying a link (it
+ * steps the new lanes to the link's iteration), and the bounds the checks use (`reachOf`,
+ * `coordinateBound`), which the goals' actions share.
  */
 import { Skeleton } from '../core/chain/skeleton';
 import type { ChainDescription } from '../core/chain/types';
@@ -12,9 +13,12 @@ import { defaultObstacles, defaultPoses, isPlanar } from '../core/chain/defaults
 import { rotationFromRpy } from '../core/math/transform';
 import { analyticSupport } from '../core/ik/analytic';
 import { SOLVER_NAMES, type Obstacle, type SolverName, type SolverOptions, type Variant } from '../core/ik/types';
-import { LAYER_KEYS, VARIANTS, presetOptions } from '../core/ik/registry';
+import { VARIANTS } from '../core/ik/registry';
+import { describeValue } from '../core/chain/wording';
 import { checkRace, parseRaceEntry } from '../ui/race';
 import { MAX_RECORDED, type IkSession } from './session';
+import { tidyOptions, withoutLayers } from './solverOptions';
+import { capitalise, describeVec, formatNum } from './wording';
 import type { Mode, RaceEntry, Vec3 } from './types';
 import { checkOptions } from '../ui/params';
 import type { CameraState } from '../view/viewport';
@@ -263,42 +267,7 @@ export function reachOf(sk: Skeleton | null): number {
 /** How far a target or an obstacle may be, metres: 50 reaches, at least 10 m. */
 export function coordinateBound(sk: Skeleton | null): number { return Math.max(50 * reachOf(sk), 10); }
 
-/** The options without the layers (the Variant box and a variant given to load() put the preset's back). */
-export function withoutLayers(options: Partial<SolverOptions>): Partial<SolverOptions> {
-  const out = { ...options } as Record<string, unknown>;
-  for (const k of LAYER_KEYS) delete out[k];
-  return out as Partial<SolverOptions>;
-}
-
-/** The options of a lane's entry: the page's, or (an entry naming a variant) that variant's preset with the page's other options. */
-export function entryOptions(options: Partial<SolverOptions>, variant: Variant | null): Partial<SolverOptions> {
-  return variant ? { ...withoutLayers(options), variant } : options;
-}
-
-/** Layers set to their preset's value are not kept as explicit options (so links stay short and the Variant box reads the preset's name). */
-export function tidyOptions(options: Partial<SolverOptions>): Partial<SolverOptions> {
-  const preset = presetOptions(options.variant === 'enhanced' ? 'enhanced' : 'lecture') as unknown as Record<string, unknown>;
-  const out = { ...options } as Record<string, unknown>;
-  for (const k of LAYER_KEYS) if (k in out && out[k] === preset[k]) delete out[k];
-  return out as Partial<SolverOptions>;
-}
-
-export function capitalise(s: string): string { return s ? s[0].toUpperCase() + s.slice(1) + (/[.!?]$/.test(s) ? '' : '.') : s; }
-
-export function describeValue(v: unknown): string {
-  if (typeof v === 'string') return JSON.stringify(v.slice(0, 40));
-  if (typeof v === 'number' || typeof v === 'boolean' || v === null || v === undefined) return String(v);
-  return Array.isArray(v) ? 'a list' : typeof v;
-}
-
-export function formatNum(x: number): string { return Number(x.toPrecision(3)).toString(); }
-
-export function describeVec(v: unknown): string {
-  if (!v || typeof v !== 'object' || !('length' in (v as object))) return String(v);
-  const a = Array.from(v as ArrayLike<unknown>).slice(0, 4);
-  return `[${a.map((x) => (typeof x === 'number' ? String(x) : JSON.stringify(x) ?? String(x))).join(', ')}]`;
-}
-
+/** Each target's roll, pitch, yaw as a list (a link's or state()'s `rpy`). */
 export function rpyList(rpy: Float64Array): Vec3[] {
   const out: Vec3[] = [];
   for (let k = 0; k < rpy.length / 3; k++) out.push([rpy[3 * k], rpy[3 * k + 1], rpy[3 * k + 2]]);

@@ -22,21 +22,20 @@ import { loadPreset } from './chains';
 import { checkSize, errorMessage } from '../ui/chainFiles';
 import type { Mode, PageVariant, PlaygroundState, RaceEntry, RunStatus } from './types';
 import { ITERATIONS_PER_FRAME_DEFAULT } from '../ui/params';
-import type { Message, MessageKind, ShowOptions } from '../ui/model';
+import type { Message, MessageKind, PlaygroundModel, ShowOptions } from '../ui/model';
 import { FrameLoop, isActive } from './frameLoop';
 import * as goals from './goals';
 import * as solverOptions from './solverOptions';
 import * as reading from './readState';
-import {
-  capitalise, checkConfig, entryOptions, reachOf, replayLink,
-  type LoadConfig,
-} from './configuration';
+import { checkConfig, reachOf, replayLink, type LoadConfig } from './configuration';
+import { entryOptions } from './solverOptions';
+import { capitalise } from './wording';
 import { createLane, displayScales, frameCamera, rebuildScenes, syncScene, updateEllipsoid, type Lane } from './sceneSync';
 import { Viewport, type GizmoMode } from '../view/viewport';
 import type { Surface } from '../view/surface';
 import { PALETTES, type ThemeName } from '../view/palette';
 
-export class Controller {
+export class Controller implements PlaygroundModel {
   readonly viewport: Viewport | null;
   chainId = '';
   description: ChainDescription | null = null;
@@ -84,7 +83,7 @@ export class Controller {
     this.loop = new FrameLoop(this, () => syncScene(this));
     this.viewport = surface && surface.ok
       ? new Viewport(surface, PALETTES[this.theme], {
-        invalidate: () => { this.loop.renderDirty = true; },
+        invalidate: () => this.loop.invalidate(),
         onCamera: () => this.changed(false),
         onDrag: (goal, x, y, z, phase) => goals.dragTarget(this, goal, x, y, z, phase),
         onRotate: (goal, R, phase) => goals.rotateTarget(this, goal, R, phase),
@@ -103,9 +102,9 @@ export class Controller {
   // ───────────────────────────── events ─────────────────────────────
 
   /** Called when something a panel shows has changed (throttled while running). Returns an unsubscribe. */
-  onChange(fn: () => void): () => void { const l = this.loop.listeners; l.add(fn); return () => l.delete(fn); }
+  onChange(fn: () => void): () => void { return this.loop.onChange(fn); }
   /** Called at every change and after every frame that changed the state when onChange is not (it is throttled), so that cheap readouts and controls stay current; listeners of both see every state. */
-  onFrame(fn: () => void): () => void { const l = this.loop.frameListeners; l.add(fn); return () => l.delete(fn); }
+  onFrame(fn: () => void): () => void { return this.loop.onFrame(fn); }
   onMessage(fn: (m: Message) => void): () => void { this.messageListeners.add(fn); return () => this.messageListeners.delete(fn); }
   message(text: string, kind: MessageKind = 'error'): void { for (const fn of this.messageListeners) fn({ text, kind }); }
 

@@ -46,17 +46,17 @@ export interface LoopHost {
 
 export class FrameLoop {
   /** the scene must be updated (synced) / redrawn; the panels must be told */
-  dirty = true;
-  renderDirty = true;
-  pending = false;
+  private dirty = true;
+  private renderDirty = true;
+  private pending = false;
   /** work per frame (solve + sync + draw), ms, smoothed */
   frameMs = 0;
   /** how many times the scene was drawn (it is drawn only when something changed) */
   renderCount = 0;
   /** frames that updated the scene without drawing it (advanceFrames with draw = false) */
   private syncCount = 0;
-  readonly listeners = new Set<() => void>();
-  readonly frameListeners = new Set<() => void>();
+  private readonly listeners = new Set<() => void>();
+  private readonly frameListeners = new Set<() => void>();
   /** Play: the iterations owed (fractional) */
   private acc = 0;
   private lastNotify = 0;
@@ -85,6 +85,15 @@ export class FrameLoop {
     this.pending = true;
     this.tellFrameListeners();
   }
+
+  /** The scene must be redrawn (the camera moved, a hover): no sync, no notification. */
+  invalidate(): void { this.renderDirty = true; }
+
+  /** `fn` runs after a change, at most every NOTIFY_MS while something runs. Returns an unsubscribe. */
+  onChange(fn: () => void): () => void { this.listeners.add(fn); return () => { this.listeners.delete(fn); }; }
+
+  /** `fn` runs at every change and after every frame that changed the state. Returns an unsubscribe. */
+  onFrame(fn: () => void): () => void { this.frameListeners.add(fn); return () => { this.frameListeners.delete(fn); }; }
 
   /** Play starts: the first iteration right away. */
   startPlay(): void { this.acc = 1; }

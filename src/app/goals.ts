@@ -5,7 +5,8 @@
  */
 import { defaultObstacles } from '../core/chain/defaults';
 import { rotationFromRpy, rpyFromRotation } from '../core/math/transform';
-import { coordinateBound, describeVec, formatNum } from './configuration';
+import { coordinateBound } from './configuration';
+import { describeVec, formatNum } from './wording';
 import type { Controller } from './controller';
 import { reportSolverProblem } from './solverOptions';
 import type { DragPhase } from '../view/viewport';

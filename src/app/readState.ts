@@ -7,7 +7,8 @@ import { maxOrientationError } from '../core/ik/goals';
 import { LAYER_KEYS, presetOptions } from '../core/ik/registry';
 import type { StepTrace } from '../core/ik/types';
 import { withDefaults } from '../core/ik/solve';
-import { rpyList, withoutLayers, type LoadConfig } from './configuration';
+import { rpyList, type LoadConfig } from './configuration';
+import { withoutLayers } from './solverOptions';
 import type { Controller } from './controller';
 import type { IkSession } from './session';
 import type { PageVariant, PlaygroundState, RunStatus, Vec3 } from './types';
@@ -142,7 +143,7 @@ function obstacleList(c: Controller): { center: Vec3; radius: number }[] {
 }
 
 /** Live IK: the largest distance from an effector to its target, metres (computed from the pose shown). */
-export function livePositionError(s: IkSession): number {
+function livePositionError(s: IkSession): number {
   let e = 0;
   const E = s.skeleton.effectorFrame;
   for (const g of s.problem.goals) {

@@ -3,9 +3,10 @@
  * the Variant box, a layer's checkbox; and each lane's name and the problem its solver has with the
  * chain. The Controller's methods of the same names call these.
  */
-import { LAYERS, LAYER_KEYS, SOLVER_INFO, VARIANTS, lectureStep, type LayerKey } from '../core/ik/registry';
-import type { Variant } from '../core/ik/types';
-import { capitalise, describeValue, tidyOptions, withoutLayers } from './configuration';
+import { LAYERS, LAYER_KEYS, SOLVER_INFO, VARIANTS, lectureStep, presetOptions, type LayerKey } from '../core/ik/registry';
+import type { SolverOptions, Variant } from '../core/ik/types';
+import { describeValue } from '../core/chain/wording';
+import { capitalise } from './wording';
 import type { Controller } from './controller';
 import { checkOptions } from '../ui/params';
 
@@ -73,4 +74,24 @@ export function solverProblem(c: Controller, i: number): string | null {
 export function reportSolverProblem(c: Controller, i: number): void {
   const m = c.solverProblem(i);
   if (m) c.message(m);
+}
+
+/** The options without the layers (the Variant box and a variant given to load() put the preset's back). */
+export function withoutLayers(options: Partial<SolverOptions>): Partial<SolverOptions> {
+  const out = { ...options } as Record<string, unknown>;
+  for (const k of LAYER_KEYS) delete out[k];
+  return out as Partial<SolverOptions>;
+}
+
+/** The options of a lane's entry: the page's, or (an entry naming a variant) that variant's preset with the page's other options. */
+export function entryOptions(options: Partial<SolverOptions>, variant: Variant | null): Partial<SolverOptions> {
+  return variant ? { ...withoutLayers(options), variant } : options;
+}
+
+/** Layers set to their preset's value are not kept as explicit options (so links stay short and the Variant box reads the preset's name). */
+export function tidyOptions(options: Partial<SolverOptions>): Partial<SolverOptions> {
+  const preset = presetOptions(options.variant === 'enhanced' ? 'enhanced' : 'lecture') as unknown as Record<string, unknown>;
+  const out = { ...options } as Record<string, unknown>;
+  for (const k of LAYER_KEYS) if (k in out && out[k] === preset[k]) delete out[k];
+  return out as Partial<SolverOptions>;
 }

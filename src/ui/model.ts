@@ -52,6 +52,13 @@ export interface SessionView {
   readonly liveIterations: number;
   /** the options the run uses, every one filled in */
   readonly options: SolverOptions;
+  /** step-through: the iterations recorded */
+  readonly history: { readonly length: number };
+  /** step-through: writes the recorded errors into `out`, returns how many */
+  errors(out: Float64Array): number;
+  /** live IK: the last errors, oldest first (`liveCount` of them) */
+  readonly liveErrors: Float64Array;
+  readonly liveCount: number;
 }
 
 /** A scene lane (a race has several): its run. */

@@ -6,30 +6,11 @@
 import { h, svg, setText } from './kit/dom';
 import { num, power10 } from './kit/format';
 import { decades, drawTicks, legendItems, linearScale, niceTicks, pointerX, thinned, type LegendEntry } from './kit/plot';
-import { css, PALETTES, type ThemeName } from '../view/palette';
+import { css, PALETTES } from '../view/palette';
+import type { PlaygroundModel } from './model';
 
-/** One run's errors, as the plot reads them (the app's IkSession has these and more). */
-interface ErrorSource {
-  /** live IK: the last errors, oldest first */
-  readonly liveErrors: Float64Array;
-  readonly liveCount: number;
-  readonly history: { readonly length: number };
-  /** step-through: writes the recorded errors into `out`, returns how many */
-  errors(out: Float64Array): number;
-}
-
-/** What the error plot reads of the playground and may ask of it (the app's Controller has all of it). */
-export interface ErrorPlotModel {
-  readonly mode: 'fk' | 'ik' | 'step';
-  readonly theme: ThemeName;
-  readonly lanes: readonly { readonly session: ErrorSource }[];
-  /** the first lane's run: its tolerance and the iteration shown */
-  readonly main: { readonly options: { readonly tolerance: number }; readonly cursor: number } | null;
-  laneLabel(i: number): string;
-  onChange(listener: () => void): void;
-  pause(): void;
-  goTo(iteration: number): void;
-}
+/** What the error plot reads of the playground (each lane's errors, the tolerance, the iteration shown) and may ask of it. */
+export type ErrorPlotModel = Pick<PlaygroundModel, 'mode' | 'theme' | 'lanes' | 'main' | 'laneLabel' | 'onChange' | 'pause' | 'goTo'>;
 
 const W = 360, H = 168, PAD_L = 44, PAD_R = 10, PAD_T = 20, PAD_B = 36;
 

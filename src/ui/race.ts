@@ -2,6 +2,7 @@
  * Race entries: a solver, which runs the page's variant ('ccd'), or a solver and a variant
  * ('ccd:enhanced'). Read by the link reader (./urlState.ts) and the app (configuration.ts checkConfig for a load, controller.ts setRace). No DOM.
  */
+import { describeValue } from '../core/chain/wording';
 import { VARIANTS } from '../core/ik/registry';
 import { SOLVER_NAMES, type SolverName, type Variant } from '../core/ik/types';
 import type { RaceEntry } from './model';
@@ -36,10 +37,4 @@ export function checkRace(race: unknown, analyticOk: boolean): { entries: RaceEn
   }
   if (out.length > 4) { messages.push(`A race takes at most four solvers; the first four race (${out.slice(0, 4).join(', ')}).`); out.length = 4; }
   return { entries: out.length >= 2 ? out : null, messages };
-}
-
-function describeValue(v: unknown): string {
-  if (typeof v === 'string') return JSON.stringify(v.slice(0, 40));
-  if (typeof v === 'number' || typeof v === 'boolean' || v === null || v === undefined) return String(v);
-  return Array.isArray(v) ? 'a list' : typeof v;
 }

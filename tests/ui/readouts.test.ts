@@ -10,7 +10,10 @@ import type { RunStatus, SessionView } from '../../src/ui/model';
 import { loadChain } from '../helpers/chains';
 
 function session(sub: number): SessionView {
-  return { cursor: 5, sub, recorded: 5, liveIterations: 0, options: withDefaults({}) };
+  return {
+    cursor: 5, sub, recorded: 5, liveIterations: 0, options: withDefaults({}),
+    history: { length: 5 }, errors: () => 0, liveErrors: new Float64Array(0), liveCount: 0,
+  };
 }
 
 /** A model in step-through after five CCD iterations, two joint updates into the sixth. */

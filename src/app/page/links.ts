@@ -11,7 +11,7 @@ import { TokenBucket } from './throttle';
 const URL_BURST = 4, URL_INTERVAL_MS = 150;
 
 /** What the link holds, from the controller's linkState() and theme (options that are not a number, a string or a boolean stay out). */
-export function toLinkState(s: ReturnType<Controller['linkState']>, theme: LinkState['theme']): LinkState {
+function toLinkState(s: ReturnType<Controller['linkState']>, theme: LinkState['theme']): LinkState {
   const options: Record<string, number | string | boolean> = {};
   for (const [k, v] of Object.entries(s.options ?? {})) if (typeof v === 'number' || typeof v === 'string' || typeof v === 'boolean') options[k] = v;
   return {

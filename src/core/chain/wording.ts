@@ -93,6 +93,13 @@ function editDistance(a: string, b: string, limit: number): number {
   return prev[b.length];
 }
 
+/** A value a student gave, as a message quotes it: a string (its first 40 characters) quoted, a number, boolean, null or undefined as written, else its kind. */
+export function describeValue(v: unknown): string {
+  if (typeof v === 'string') return JSON.stringify(v.slice(0, 40));
+  if (typeof v === 'number' || typeof v === 'boolean' || v === null || v === undefined) return String(v);
+  return Array.isArray(v) ? 'a list' : typeof v;
+}
+
 export function endSentence(s: string): string {
   return /[.!?]$/.test(s) ? s : `${s}.`;
 }

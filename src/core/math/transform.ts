@@ -18,7 +18,7 @@ export function setIdentity(out: Float64Array, o = 0): Float64Array {
  * then yaw about z), written into out with element (row r, column c) at o + r·rowStride + c·colStride:
  * strides (3, 1) give a row-major 3×3, (1, 4) the rotation part of a column-major 4×4 transform.
  */
-export function setRpyRotation(
+function setRpyRotation(
   out: Float64Array, o: number, rowStride: number, colStride: number,
   roll: number, pitch: number, yaw: number,
 ): Float64Array {

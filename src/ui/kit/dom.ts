@@ -29,7 +29,7 @@ export function svg<K extends keyof SVGElementTagNameMap>(tag: K, attrs: Attrs =
  * Sets attributes: null, undefined and false remove one, true sets it empty, a function under an
  * `on…` key becomes an event listener, `text` sets the text content.
  */
-export function setAttrs(el: Element, attrs: Attrs): void {
+function setAttrs(el: Element, attrs: Attrs): void {
   for (const [key, value] of Object.entries(attrs)) {
     if (value === null || value === undefined || value === false) el.removeAttribute(key);
     else if (typeof value === 'function') { if (key.startsWith('on')) el.addEventListener(key.slice(2), value); }
