@@ -11,11 +11,18 @@ import type { Controller } from './controller';
 import { reportSolverProblem } from './solverOptions';
 import type { DragPhase } from '../view/viewport';
 
+/** What the goals' actions read of the controller and call on it. */
+type GoalsReads = Pick<Controller, 'goalCount' | 'reference' | 'mode' | 'solver' | 'main' | 'lanes' | 'viewport' | 'laneOptions'
+  | 'solverProblem' | 'message' | 'pause' | 'changed'>;
+/** What they change: the targets and their rotations, the pose, the locks, the obstacles, the gizmo. */
+type GoalsWrites = Pick<Controller, 'targets' | 'rpy' | 'rotations' | 'homeQ' | 'locked' | 'obstacles' | 'obstaclesOn' | 'gizmo'>;
+type GoalsHost = GoalsReads & GoalsWrites;
+
 /** Rounds to 1e-4 (0.1 mm, or 1e-4 rad): dragged targets get short, exact numbers in links. */
 function round4(v: number): number { return Math.round(v * 1e4) / 1e4; }
 
 /** Moves target k (world, metres). Invalid coordinates get a message and the target stays. */
-export function setTarget(c: Controller, k: number, p: ArrayLike<number>): boolean {
+export function setTarget(c: GoalsHost, k: number, p: ArrayLike<number>): boolean {
   if (!(k >= 0 && k < c.goalCount)) { c.message(`There is no target ${k + 1}; this chain has ${c.goalCount}.`); return false; }
   const bound = coordinateBound(c.reference);
   if (!p || p.length !== 3 || ![0, 1, 2].every((i) => typeof p[i] === 'number' && Number.isFinite(p[i]) && Math.abs(p[i]) <= bound)) {
@@ -29,7 +36,7 @@ export function setTarget(c: Controller, k: number, p: ArrayLike<number>): boole
 }
 
 /** Sets target k's orientation (roll, pitch, yaw, radians) and turns pose goals on. */
-export function setTargetRotation(c: Controller, k: number, rpy: ArrayLike<number>): boolean {
+export function setTargetRotation(c: GoalsHost, k: number, rpy: ArrayLike<number>): boolean {
   if (![0, 1, 2].every((i) => Number.isFinite(rpy[i]) && Math.abs(rpy[i]) <= 100)) { c.message('A rotation must be three finite angles.'); return false; }
   if (!c.rotations) { setPoseGoals(c, true); }
   c.rpy[3 * k] = rpy[0]; c.rpy[3 * k + 1] = rpy[1]; c.rpy[3 * k + 2] = rpy[2];
@@ -39,7 +46,7 @@ export function setTargetRotation(c: Controller, k: number, rpy: ArrayLike<numbe
 }
 
 /** Position-only goals, or pose goals (position and orientation). */
-export function setPoseGoals(c: Controller, on: boolean): void {
+export function setPoseGoals(c: GoalsHost, on: boolean): void {
   if (on === (c.rotations !== null)) return;
   c.pause();
   if (on) {
@@ -55,7 +62,7 @@ export function setPoseGoals(c: Controller, on: boolean): void {
 }
 
 /** A target or an obstacle moved: step-through pauses, and every lane's session is told (IkSession.targetsChanged). */
-function targetsMoved(c: Controller): void {
+function targetsMoved(c: GoalsHost): void {
   if (c.mode === 'step') c.pause();
   const live = c.mode === 'ik';
   for (let i = 0; i < c.lanes.length; i++) c.lanes[i].session.targetsChanged(live);
@@ -63,7 +70,7 @@ function targetsMoved(c: Controller): void {
 }
 
 /** The viewport's rotation gizmo turned target `goal` to R (row-major). */
-export function rotateTarget(c: Controller, goal: number, R: Float64Array, phase: DragPhase): void {
+export function rotateTarget(c: GoalsHost, goal: number, R: Float64Array, phase: DragPhase): void {
   if (!c.rotations || !(goal >= 0 && goal < c.goalCount)) return;
   if (phase === 'start') { c.pause(); return; }
   // roll, pitch, yaw of R (row-major), rounded to 1e-4 rad for short links
@@ -75,7 +82,7 @@ export function rotateTarget(c: Controller, goal: number, R: Float64Array, phase
 }
 
 /** The viewport: obstacle k dragged to (x, y, z). */
-export function dragObstacle(c: Controller, k: number, x: number, y: number, z: number, phase: DragPhase): void {
+export function dragObstacle(c: GoalsHost, k: number, x: number, y: number, z: number, phase: DragPhase): void {
   const o = c.obstacles[k];
   if (!o || ![x, y, z].every(Number.isFinite)) return;
   if (phase === 'start') c.pause();
@@ -83,7 +90,7 @@ export function dragObstacle(c: Controller, k: number, x: number, y: number, z: 
 }
 
 /** The viewport: target `goal` dragged to (x, y, z). */
-export function dragTarget(c: Controller, goal: number, x: number, y: number, z: number, phase: DragPhase): void {
+export function dragTarget(c: GoalsHost, goal: number, x: number, y: number, z: number, phase: DragPhase): void {
   if (![x, y, z].every(Number.isFinite)) return;
   c.targets[3 * goal] = round4(x); c.targets[3 * goal + 1] = round4(y); c.targets[3 * goal + 2] = round4(z);
   if (phase === 'start') c.pause();
@@ -91,13 +98,13 @@ export function dragTarget(c: Controller, goal: number, x: number, y: number, z:
 }
 
 /** The viewport's arrow keys: target `goal` moved by (dx, dy, dz). */
-export function nudgeTarget(c: Controller, goal: number, dx: number, dy: number, dz: number): void {
+export function nudgeTarget(c: GoalsHost, goal: number, dx: number, dy: number, dz: number): void {
   const t = c.targets;
   setTarget(c, goal, [round4(t[3 * goal] + dx), round4(t[3 * goal + 1] + dy), round4(t[3 * goal + 2] + dz)]);
 }
 
 /** FK: sets joint variable v of the main lane (clamped to its limits). */
-export function setJoint(c: Controller, v: number, value: number): void {
+export function setJoint(c: GoalsHost, v: number, value: number): void {
   const s = c.main;
   if (!s || !(v >= 0 && v < s.skeleton.dof) || !Number.isFinite(value)) return;
   const q = Float64Array.from(s.skeleton.q);
@@ -108,7 +115,7 @@ export function setJoint(c: Controller, v: number, value: number): void {
 }
 
 /** Sets the whole pose (clamped), starting a new run from it. */
-export function setPose(c: Controller, q: ArrayLike<number>): boolean {
+export function setPose(c: GoalsHost, q: ArrayLike<number>): boolean {
   const s = c.main;
   if (!s) return false;
   if (q.length !== s.skeleton.dof || !Array.from(q).every((x) => Number.isFinite(x) && Math.abs(x) <= 1000)) {
@@ -120,7 +127,7 @@ export function setPose(c: Controller, q: ArrayLike<number>): boolean {
   return true;
 }
 
-export function setLocked(c: Controller, v: number, on: boolean): void {
+export function setLocked(c: GoalsHost, v: number, on: boolean): void {
   if (!(v >= 0 && v < c.locked.length)) return;
   c.locked[v] = on ? 1 : 0;
   c.pause();
@@ -128,7 +135,7 @@ export function setLocked(c: Controller, v: number, on: boolean): void {
   c.changed();
 }
 
-export function setObstacles(c: Controller, on: boolean): void {
+export function setObstacles(c: GoalsHost, on: boolean): void {
   c.obstaclesOn = on;
   const sk = c.main?.skeleton;
   c.obstacles = on && sk ? defaultObstacles(sk, c.homeQ, c.targets) : [];
@@ -145,7 +152,7 @@ export function setObstacles(c: Controller, on: boolean): void {
  * at once (the problem holds the same objects); a step-through run starts again from the pose shown.
  * Invalid numbers get a message and the obstacle stays.
  */
-export function setObstacle(c: Controller, k: number, center: ArrayLike<number>, radius = c.obstacles[k]?.radius ?? 0): boolean {
+export function setObstacle(c: GoalsHost, k: number, center: ArrayLike<number>, radius = c.obstacles[k]?.radius ?? 0): boolean {
   const o = c.obstacles[k];
   if (!o) { c.message(`There is no obstacle ${k + 1}; turn the obstacle on first.`); return false; }
   const bound = coordinateBound(c.reference);

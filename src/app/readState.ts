@@ -10,12 +10,17 @@ import { withDefaults } from '../core/ik/solve';
 import { rpyList, type LoadConfig } from './configuration';
 import { withoutLayers } from './solverOptions';
 import type { Controller } from './controller';
+
+/** What the readings read of the controller (they change nothing). */
+type ReadHost = Pick<Controller, 'mode' | 'lanes' | 'chainId' | 'description' | 'solver' | 'variant' | 'race' | 'main' | 'options'
+  | 'iterationsPerFrame' | 'playing' | 'goalCount' | 'targets' | 'rotations' | 'rpy' | 'locked' | 'obstaclesOn' | 'obstacles'
+  | 'viewport' | 'laneVariant' | 'status' | 'iteration' | 'error' | 'orientationError'>;
 import type { IkSession } from './session';
 import type { PageVariant, PlaygroundState, RunStatus, Vec3 } from './types';
 import { ITERATIONS_PER_FRAME_DEFAULT } from '../ui/params';
 
 /** The status of lane i (mode-aware). */
-export function status(c: Controller, i: number): RunStatus {
+export function status(c: ReadHost, i: number): RunStatus {
   const s = c.lanes[i]?.session;
   if (!s) return 'ready';
   if (c.mode === 'fk') return 'fk';
@@ -26,39 +31,39 @@ export function status(c: Controller, i: number): RunStatus {
  * What lane i's status does not say (data-testid="status-detail"): the recovery's search in live
  * IK, why a stalled run makes no progress, the iteration cap; '' otherwise (IkSession.statusDetail).
  */
-export function statusDetail(c: Controller, i: number): string {
+export function statusDetail(c: ReadHost, i: number): string {
   const s = c.lanes[i]?.session;
   if (!s || c.mode === 'fk') return '';
   return s.statusDetail(c.mode === 'ik');
 }
 
-export function iteration(c: Controller, i: number): number {
+export function iteration(c: ReadHost, i: number): number {
   const s = c.lanes[i]?.session;
   if (!s) return 0;
   return c.mode === 'ik' ? s.liveIterations : s.cursor;
 }
 
-export function error(c: Controller, i: number): number {
+export function error(c: ReadHost, i: number): number {
   const s = c.lanes[i]?.session;
   if (!s) return 0;
   return c.mode === 'step' ? s.error : livePositionError(s);
 }
 
 /** Largest orientation error of lane i's pose goals, radians (0 without them). */
-export function orientationError(c: Controller, i: number): number {
+export function orientationError(c: ReadHost, i: number): number {
   const s = c.lanes[i]?.session;
   if (!s || !c.rotations) return 0;
   return c.mode === 'step' ? s.orientationError : maxOrientationError(s.problem);
 }
 
 /** The trace explaining what is shown on lane i (the last iteration, or the partial sweep). */
-export function trace(c: Controller, i: number): StepTrace | null {
+export function trace(c: ReadHost, i: number): StepTrace | null {
   const s = c.lanes[i]?.session;
   if (!s || c.mode === 'fk') return null;
   return c.mode === 'ik' ? s.liveTrace : s.trace;
 }
 
-export function playgroundState(c: Controller): PlaygroundState {
+export function playgroundState(c: ReadHost): PlaygroundState {
   const s = c.main;
   const t = targetList(c);
   return {
@@ -86,7 +91,7 @@ export function playgroundState(c: Controller): PlaygroundState {
  * 'enhanced'); for 'custom', every layer that differs from the lecture variant (which a link
  * without a preset starts from), so that the link rebuilds exactly these options.
  */
-export function linkOptions(c: Controller): { variant: PageVariant; options: Record<string, number | string | boolean> } {
+export function linkOptions(c: ReadHost): { variant: PageVariant; options: Record<string, number | string | boolean> } {
   const variant = c.variant;
   const out: Record<string, unknown> = variant === 'custom' ? withoutLayers(c.options) : { ...c.options };
   delete out.variant;
@@ -102,7 +107,7 @@ export function linkOptions(c: Controller): { variant: PageVariant; options: Rec
 }
 
 /** What a link needs to rebuild the picture. */
-export function linkState(c: Controller): Omit<LoadConfig, 'variant'> & { chainId: string; variant: PageVariant } {
+export function linkState(c: ReadHost): Omit<LoadConfig, 'variant'> & { chainId: string; variant: PageVariant } {
   const s = c.main;
   const t = targetList(c);
   const locked: number[] = [];
@@ -131,14 +136,14 @@ export function linkState(c: Controller): Omit<LoadConfig, 'variant'> & { chainI
 }
 
 /** The targets, one [x, y, z] per goal. */
-function targetList(c: Controller): Vec3[] {
+function targetList(c: ReadHost): Vec3[] {
   const t: Vec3[] = [];
   for (let k = 0; k < c.goalCount; k++) t.push([c.targets[3 * k], c.targets[3 * k + 1], c.targets[3 * k + 2]]);
   return t;
 }
 
 /** The obstacles, copied. */
-function obstacleList(c: Controller): { center: Vec3; radius: number }[] {
+function obstacleList(c: ReadHost): { center: Vec3; radius: number }[] {
   return c.obstacles.map((o) => ({ center: [o.center[0], o.center[1], o.center[2]] as Vec3, radius: o.radius }));
 }
 

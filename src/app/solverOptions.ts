@@ -10,8 +10,12 @@ import { capitalise } from './wording';
 import type { Controller } from './controller';
 import { checkOptions } from '../ui/params';
 
+/** What the options' actions read of the controller and call on it; they change `options` and `iterationsPerFrame`. */
+type OptionsHost = Pick<Controller, 'lanes' | 'race' | 'laneVariant' | 'laneOptions' | 'solverProblem' | 'message' | 'pause' | 'changed'>
+  & Pick<Controller, 'options' | 'iterationsPerFrame'>;
+
 /** Sets solver options (validated: bad values get a message and the previous value stays). */
-export function setOptions(c: Controller, partial: Record<string, unknown>): boolean {
+export function setOptions(c: OptionsHost, partial: Record<string, unknown>): boolean {
   const { options, messages } = checkOptions(partial);
   for (const m of messages) c.message(m);
   if (messages.length) { c.changed(false); return false; }
@@ -23,7 +27,7 @@ export function setOptions(c: Controller, partial: Record<string, unknown>): boo
 }
 
 /** The Variant box: every layer back to the preset of `variant` (the other options stay). */
-export function setVariant(c: Controller, variant: Variant): void {
+export function setVariant(c: OptionsHost, variant: Variant): void {
   if (!(VARIANTS as readonly unknown[]).includes(variant)) { c.message(`The variant must be 'lecture' or 'enhanced'; got ${describeValue(variant)}.`); c.changed(false); return; }
   c.options = { ...withoutLayers(c.options), variant };
   refreshOptions(c);
@@ -33,7 +37,7 @@ export function setVariant(c: Controller, variant: Variant): void {
  * A layer's checkbox: on sets the layer's `on` value (registry LAYERS; a numeric layer's field then
  * edits it), off its `off` value, and switches off the layers that need it.
  */
-export function setLayer(c: Controller, key: LayerKey, on: boolean): void {
+export function setLayer(c: OptionsHost, key: LayerKey, on: boolean): void {
   const spec = LAYERS[key];
   if (!spec) { c.message(`There is no layer called ${describeValue(key)}.`); return; }
   const patch: Record<string, unknown> = { [key]: on ? spec.on : spec.off };
@@ -42,14 +46,14 @@ export function setLayer(c: Controller, key: LayerKey, on: boolean): void {
 }
 
 /** Every lane's session takes the options again (a new run from the pose shown). */
-function refreshOptions(c: Controller): void {
+function refreshOptions(c: OptionsHost): void {
   c.pause();
   c.lanes.forEach((l, i) => { l.session.setOptions(c.laneOptions(l.session.solverName, l.variant)); reportSolverProblem(c, i); });
   c.changed();
 }
 
 /** A lane's name: the solver's short name, with its variant when another lane runs the same solver ("CCD (enhanced)"). */
-export function laneLabel(c: Controller, i: number): string {
+export function laneLabel(c: OptionsHost, i: number): string {
   const l = c.lanes[i];
   if (!l) return '';
   const name = SOLVER_INFO[l.session.solverName].short;
@@ -61,7 +65,7 @@ export function laneLabel(c: Controller, i: number): string {
  * The message of a lane whose solver cannot work on this chain (the session's solverError, e.g.
  * lecture FABRIK on a prismatic joint), with the way out; null when it works.
  */
-export function solverProblem(c: Controller, i: number): string | null {
+export function solverProblem(c: OptionsHost, i: number): string | null {
   const s = c.lanes[i]?.session;
   const error = s?.solverError;
   if (!s || !error) return null;
@@ -71,7 +75,7 @@ export function solverProblem(c: Controller, i: number): string | null {
 }
 
 /** Tells lane i's solver problem (a solver that cannot work on this chain), if there is one. */
-export function reportSolverProblem(c: Controller, i: number): void {
+export function reportSolverProblem(c: Pick<Controller, 'solverProblem' | 'message'>, i: number): void {
   const m = c.solverProblem(i);
   if (m) c.message(m);
 }
