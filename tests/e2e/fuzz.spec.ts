@@ -77,7 +77,20 @@ for (const path of PAGES) {
     page.on('dialog', (d) => d.dismiss().catch(() => {}));
     page.on('popup', (p) => p.close().catch(() => {}));
     const url = `${origin}${path}`;
-    await page.goto(url);
+    // Navigates to the page under test. A navigation the fuzz's last click started may still be under
+    // way: `goto` then reports "interrupted by another navigation", or net::ERR_ABORTED when the page's
+    // own navigation supersedes it (seen in CI on inverting-the-jacobian.html, with the playground on
+    // screen after an "Open in the playground" link): let that one finish, then go again (three tries;
+    // whether the page then works is what the checks below ask).
+    const goHome = async (): Promise<void> => {
+      for (let tries = 1; ; tries++) {
+        try { await page.goto(url); return; } catch (e) {
+          if (tries >= 3) throw e;
+          await page.waitForLoadState().catch(() => {});
+        }
+      }
+    };
+    await goHome();
     const random = mulberry32(1000 + PAGES.indexOf(path));
     const size = page.viewportSize()!;
     const end = Date.now() + SECONDS * 1000;
@@ -85,12 +98,8 @@ for (const path of PAGES) {
     let hung = 0;
     while (Date.now() < end) {
       if (!samePage(page.url(), url)) {
-        // a link left the page: come back (a click may still be navigating; then wait for it and retry)
-        await page.goto(url).catch(async (e: Error) => {
-          if (!/interrupted by another navigation/.test(e.message)) throw e;
-          await page.waitForLoadState();
-          await page.goto(url);
-        });
+        // a link left the page: come back
+        await goHome();
       }
       const x = random() * size.width, y = random() * size.height;
       const k = random();
@@ -130,7 +139,7 @@ for (const path of PAGES) {
           // two, after a click that landed while the pager's link was navigating). A page whose own
           // script hangs keeps its URL, so that is still caught
           test.info().annotations.push({ type: 'note', description: `action ${actions}: a navigation never committed; navigated again` });
-          await page.goto(url).catch(async () => { await page.waitForLoadState(); await page.goto(url); });
+          await goHome();
           ok = await answers(page, 30_000);
         }
         expect(ok, `the page answers after action ${actions} (k = ${k.toFixed(3)}) hung`).toBe(true);
@@ -143,13 +152,13 @@ for (const path of PAGES) {
     }
     // the page still answers: it draws a frame within 30 s, and the playground still takes a step
     // (the last action may have started a navigation: let it finish, then come back if it left)
-    const back = async (): Promise<void> => { await page.waitForLoadState(); if (!samePage(page.url(), url)) await page.goto(url); };
+    const back = async (): Promise<void> => { await page.waitForLoadState(); if (!samePage(page.url(), url)) await goHome(); };
     await back();
     let ok = await answers(page, 30_000, back);
     if (!ok && await navigationPending(page)) {
       // the Chromium state described above (a link left no committed document), if it is that
       test.info().annotations.push({ type: 'note', description: 'at the end: a navigation never committed; navigated again' });
-      await page.goto(url).catch(async () => { await page.waitForLoadState(); await page.goto(url); });
+      await goHome();
       ok = await answers(page, 30_000, back);
     }
     expect(ok, 'the page answers within 30 s').toBe(true);
