@@ -54,8 +54,6 @@ export class Skeleton {
   readonly parent: Int32Array;
   /** joints in an order where every parent comes before its children */
   readonly order: Int32Array;
-  /** rank[i] = the position of joint i in order */
-  private readonly rank: Int32Array;
   /** first variable of joint i in q, and its count */
   readonly qOffset: Int32Array;
   readonly jointDof: Int32Array;
@@ -118,8 +116,6 @@ export class Skeleton {
     this.dof = dof;
 
     this.order = topologicalOrder(this.parent);
-    this.rank = new Int32Array(nJ);
-    for (let t = 0; t < nJ; t++) this.rank[this.order[t]] = t;
 
     this.axis = new Float64Array(3 * nJ);
     this.planeE1 = new Float64Array(3 * nJ);
@@ -212,32 +208,8 @@ export class Skeleton {
    * zero's sign may differ: −0 and +0 compare equal).
    */
   forward(): void {
-    this.placeInOrder(0, this.jointCount);
-    for (let k = 0; k < this.effectorCount; k++) {
-      multiplyRigid(this.effectorFrame, 16 * k, this.linkFrame, 16 * this.effectorParent[k], this.effectorOrigin, 16 * k);
-    }
-  }
-
-  /**
-   * Joint i's two frames, as forward() computes them: jointFrame from its parent's linkFrame (which
-   * must be current) and its origin, then linkFrame from its motion at q. For solvers that set the
-   * variables one joint at a time from the root outwards (lecture FABRIK).
-   */
-  placeJoint(i: number): void {
-    const t = this.rank[i];
-    this.placeInOrder(t, t + 1);
-  }
-
-  /**
-   * The frames of the joints order[from..to), in that order: forward()'s loop body, and placeJoint's.
-   * One loop over a range rather than a function per joint: forward kinematics is the hot path of
-   * every solver, and forward() calling a per-joint method was measured 25 % slower on snake1000
-   * (CPU time; the body is too long for V8 to inline). This way forward() costs what it did, and
-   * placeJoint one call more (about 4 ns a joint).
-   */
-  private placeInOrder(from: number, to: number): void {
     const { q, origin: O, jointFrame: J, linkFrame: L, order, parent, qOffset, hinge, plainOrigin } = this;
-    for (let t = from; t < to; t++) {
+    for (let t = 0; t < order.length; t++) {
       const i = order[t], o = 16 * i, p = parent[i];
       if (p < 0) for (let e = 0; e < 16; e++) J[o + e] = O[o + e];
       else if (plainOrigin[i] === 1) {
@@ -274,6 +246,57 @@ export class Skeleton {
       L[o + 3] = 0; L[o + 7] = 0; L[o + 11] = 0;
       L[o + 12] = J[o + 12]; L[o + 13] = J[o + 13]; L[o + 14] = J[o + 14]; L[o + 15] = 1;
     }
+    for (let k = 0; k < this.effectorCount; k++) {
+      multiplyRigid(this.effectorFrame, 16 * k, L, 16 * this.effectorParent[k], this.effectorOrigin, 16 * k);
+    }
+  }
+
+  /**
+   * Joint i's two frames, as forward() computes them: jointFrame from its parent's linkFrame (which
+   * must be current) and its origin, then linkFrame from its motion at q. For solvers that set the
+   * variables one joint at a time from the root outwards (lecture FABRIK). The same arithmetic as the
+   * body of forward()'s loop, written out there again on purpose: forward() calling this method was
+   * measured 5–10 % slower and made callers that inline it allocate (32 B a step of the analytic solver);
+   * one loop over a range of joints shared by both (tried for issue 13) kept forward()'s speed but made
+   * the analytic solver allocate the same 32 B a step (`npm run bench -- --only alloc`).
+   */
+  placeJoint(i: number): void {
+    const { q, origin: O, jointFrame: J, linkFrame: L, parent, qOffset, hinge, plainOrigin } = this;
+    const o = 16 * i, p = parent[i];
+    if (p < 0) for (let e = 0; e < 16; e++) J[o + e] = O[o + e];
+    else if (plainOrigin[i] === 1) {
+      // jointFrame = parent's link frame, translated by its rotation times the origin's offset
+      const b = 16 * p, tx = O[o + 12], ty = O[o + 13], tz = O[o + 14];
+      const r00 = L[b], r10 = L[b + 1], r20 = L[b + 2], r01 = L[b + 4], r11 = L[b + 5], r21 = L[b + 6], r02 = L[b + 8], r12 = L[b + 9], r22 = L[b + 10];
+      J[o] = r00; J[o + 1] = r10; J[o + 2] = r20; J[o + 3] = 0;
+      J[o + 4] = r01; J[o + 5] = r11; J[o + 6] = r21; J[o + 7] = 0;
+      J[o + 8] = r02; J[o + 9] = r12; J[o + 10] = r22; J[o + 11] = 0;
+      J[o + 12] = r00 * tx + r01 * ty + r02 * tz + L[b + 12];
+      J[o + 13] = r10 * tx + r11 * ty + r12 * tz + L[b + 13];
+      J[o + 14] = r20 * tx + r21 * ty + r22 * tz + L[b + 14];
+      J[o + 15] = 1;
+    } else multiplyRigid(J, o, L, 16 * p, O, o);
+    const m = hinge[i];
+    if (m === 0) { this.motion(i, q, this.scratch); multiplyRigid(L, o, J, o, this.scratch, 0); return; }
+    // a hinge about local axis k: the other two columns (u, w), in the right-handed order (z: x, y;
+    // x: y, z; y: z, x), become u c + w s and w c − u s; column k is scaled by c + (1 − c)
+    const angle = q[qOffset[i]], c = Math.cos(angle), s = Math.sin(angle), diagonal = c + (1 - c);
+    const x0 = J[o], x1 = J[o + 1], x2 = J[o + 2], y0 = J[o + 4], y1 = J[o + 5], y2 = J[o + 6], z0 = J[o + 8], z1 = J[o + 9], z2 = J[o + 10];
+    if (m === HINGE_Z) {
+      L[o] = x0 * c + y0 * s; L[o + 1] = x1 * c + y1 * s; L[o + 2] = x2 * c + y2 * s;
+      L[o + 4] = x0 * -s + y0 * c; L[o + 5] = x1 * -s + y1 * c; L[o + 6] = x2 * -s + y2 * c;
+      L[o + 8] = z0 * diagonal; L[o + 9] = z1 * diagonal; L[o + 10] = z2 * diagonal;
+    } else if (m === HINGE_Y) {
+      L[o + 8] = z0 * c + x0 * s; L[o + 9] = z1 * c + x1 * s; L[o + 10] = z2 * c + x2 * s;
+      L[o] = z0 * -s + x0 * c; L[o + 1] = z1 * -s + x1 * c; L[o + 2] = z2 * -s + x2 * c;
+      L[o + 4] = y0 * diagonal; L[o + 5] = y1 * diagonal; L[o + 6] = y2 * diagonal;
+    } else {
+      L[o + 4] = y0 * c + z0 * s; L[o + 5] = y1 * c + z1 * s; L[o + 6] = y2 * c + z2 * s;
+      L[o + 8] = y0 * -s + z0 * c; L[o + 9] = y1 * -s + z1 * c; L[o + 10] = y2 * -s + z2 * c;
+      L[o] = x0 * diagonal; L[o + 1] = x1 * diagonal; L[o + 2] = x2 * diagonal;
+    }
+    L[o + 3] = 0; L[o + 7] = 0; L[o + 11] = 0;
+    L[o + 12] = J[o + 12]; L[o + 13] = J[o + 13]; L[o + 14] = J[o + 14]; L[o + 15] = 1;
   }
 
   /** The motion M_i(q) of joint i, written into out[0..16). */
